@@ -1,0 +1,256 @@
+//! The batch entry point: many points per call, structure of arrays, 8 or 16 per instruction.
+//!
+//! The SIMD level is chosen at run time ([`SimdLevel::detect`]): AVX-512 (16 lanes), AVX2+FMA
+//! (8 lanes), or the scalar `f32` path, so one binary runs on every x86-64 (and elsewhere).
+// `unsafe` is needed for one thing only: calling a `#[target_feature]` function, which is sound
+// because the feature was detected at run time (`is_x86_feature_detected!`) before the call.
+#![allow(unsafe_code)]
+
+use crate::equation::{EyeT, Prepared, SurfaceT, TermsT, shade_point};
+use crate::lanes::{F32x8, F32x16, Lanes};
+use crate::options::{LightingOptions, TermSet};
+use crate::real::V3;
+use crate::{Light, Surface};
+
+/// The instruction set a batch runs on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SimdLevel {
+    /// One point at a time, plain `f32`.
+    Scalar,
+    /// 8 points per instruction (AVX2 and FMA).
+    Avx2,
+    /// 16 points per instruction (AVX-512F).
+    Avx512,
+}
+
+impl SimdLevel {
+    /// The best level this CPU supports. `KAPPA_SIMD=scalar|avx2|avx512` lowers it (never
+    /// above what the CPU has).
+    pub fn detect() -> SimdLevel {
+        let best = Self::best_available();
+        match std::env::var("KAPPA_SIMD").ok().as_deref().and_then(SimdLevel::parse) {
+            Some(wanted) if wanted.rank() <= best.rank() => wanted,
+            _ => best,
+        }
+    }
+
+    /// The best level this CPU supports, ignoring the environment.
+    pub fn best_available() -> SimdLevel {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return SimdLevel::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+                return SimdLevel::Avx2;
+            }
+        }
+        SimdLevel::Scalar
+    }
+
+    /// Parses `scalar`, `avx2` or `avx512`.
+    pub fn parse(s: &str) -> Option<SimdLevel> {
+        match s {
+            "scalar" => Some(SimdLevel::Scalar),
+            "avx2" => Some(SimdLevel::Avx2),
+            "avx512" => Some(SimdLevel::Avx512),
+            _ => None,
+        }
+    }
+
+    /// The level's name, as printed in logs and benchmark output.
+    pub fn name(self) -> &'static str {
+        match self {
+            SimdLevel::Scalar => "scalar",
+            SimdLevel::Avx2 => "avx2",
+            SimdLevel::Avx512 => "avx512",
+        }
+    }
+
+    /// Points shaded per instruction.
+    pub fn lanes(self) -> usize {
+        match self {
+            SimdLevel::Scalar => 1,
+            SimdLevel::Avx2 => 8,
+            SimdLevel::Avx512 => 16,
+        }
+    }
+
+    fn rank(self) -> u8 {
+        match self {
+            SimdLevel::Scalar => 0,
+            SimdLevel::Avx2 => 1,
+            SimdLevel::Avx512 => 2,
+        }
+    }
+}
+
+/// Points to shade, as a structure of arrays. Every slice has the same length (`len()`).
+#[derive(Clone, Copy, Debug)]
+pub struct BatchInput<'a> {
+    /// World-space positions: x, y and z arrays.
+    pub position: [&'a [f32]; 3],
+    /// Normals (any length; normalised in the equation): x, y and z arrays.
+    pub normal: [&'a [f32]; 3],
+    /// Per point: the point lies on a back face. Empty means all front faces.
+    pub back_facing: &'a [bool],
+    /// Per point diffuse modulation (vertex colours), or `None`.
+    pub tint: Option<[&'a [f32]; 3]>,
+}
+
+impl BatchInput<'_> {
+    /// The number of points.
+    pub fn len(&self) -> usize {
+        self.position[0].len()
+    }
+    /// True when there are no points.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// A mismatch between the lengths of a batch's arrays.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BatchLengthError {
+    /// The length of `position[0]`.
+    pub expected: usize,
+    /// The array whose length differs.
+    pub array: &'static str,
+    /// Its length.
+    pub found: usize,
+}
+
+impl core::fmt::Display for BatchLengthError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "batch array {} has {} elements, expected {}", self.array, self.found, self.expected)
+    }
+}
+
+impl std::error::Error for BatchLengthError {}
+
+fn check_lengths(input: &BatchInput, out: &[&mut [f32]; 3]) -> Result<(), BatchLengthError> {
+    let n = input.len();
+    let mut arrays: Vec<(&'static str, usize)> = vec![
+        ("position.y", input.position[1].len()),
+        ("position.z", input.position[2].len()),
+        ("normal.x", input.normal[0].len()),
+        ("normal.y", input.normal[1].len()),
+        ("normal.z", input.normal[2].len()),
+        ("out.r", out[0].len()),
+        ("out.g", out[1].len()),
+        ("out.b", out[2].len()),
+    ];
+    if !input.back_facing.is_empty() {
+        arrays.push(("back_facing", input.back_facing.len()));
+    }
+    if let Some(t) = input.tint {
+        arrays.extend([("tint.r", t[0].len()), ("tint.g", t[1].len()), ("tint.b", t[2].len())]);
+    }
+    match arrays.into_iter().find(|(_, len)| *len != n) {
+        Some((array, found)) => Err(BatchLengthError { expected: n, array, found }),
+        None => Ok(()),
+    }
+}
+
+/// Shades every point of `input` and writes the sum of `options.terms` to `out` (linear RGB).
+pub(crate) fn shade_batch(
+    lights: &[Light],
+    options: &LightingOptions,
+    eye: &crate::Eye,
+    level: SimdLevel,
+    input: &BatchInput,
+    surface: &Surface,
+    out: [&mut [f32]; 3],
+) -> Result<(), BatchLengthError> {
+    let mut out = out;
+    check_lengths(input, &out)?;
+    let level = if level.rank() > SimdLevel::best_available().rank() { SimdLevel::best_available() } else { level };
+    match level {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `best_available` detected AVX-512F on this CPU.
+        SimdLevel::Avx512 => unsafe { kernel_avx512(lights, options, eye, input, surface, &mut out) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `best_available` detected AVX2 and FMA on this CPU.
+        SimdLevel::Avx2 => unsafe { kernel_avx2(lights, options, eye, input, surface, &mut out) },
+        _ => kernel::<f32>(lights, options, eye, input, surface, &mut out),
+    }
+    Ok(())
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f")]
+fn kernel_avx512(
+    lights: &[Light],
+    options: &LightingOptions,
+    eye: &crate::Eye,
+    input: &BatchInput,
+    surface: &Surface,
+    out: &mut [&mut [f32]; 3],
+) {
+    kernel::<F32x16>(lights, options, eye, input, surface, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn kernel_avx2(
+    lights: &[Light],
+    options: &LightingOptions,
+    eye: &crate::Eye,
+    input: &BatchInput,
+    surface: &Surface,
+    out: &mut [&mut [f32]; 3],
+) {
+    kernel::<F32x8>(lights, options, eye, input, surface, out)
+}
+
+#[inline(always)]
+fn kernel<L: Lanes>(
+    lights: &[Light],
+    options: &LightingOptions,
+    eye: &crate::Eye,
+    input: &BatchInput,
+    surface: &Surface,
+    out: &mut [&mut [f32]; 3],
+) {
+    let prepared: Vec<Prepared<L>> = lights.iter().map(Prepared::new).collect();
+    let eye_t = EyeT { position: V3::from_vec3(eye.position), backward: V3::from_vec3(eye.backward) };
+    let base = SurfaceT::<L>::splat(surface);
+    let n = input.len();
+    let mut start = 0;
+    while start < n {
+        let end = (start + L::N).min(n);
+        let ld = |s: &[f32], fill: f32| L::load(&s[start..end], fill);
+        let p = V3::new(ld(input.position[0], 0.0), ld(input.position[1], 0.0), ld(input.position[2], 0.0));
+        let nrm = V3::new(ld(input.normal[0], 0.0), ld(input.normal[1], 0.0), ld(input.normal[2], 1.0));
+        let back =
+            if input.back_facing.is_empty() { L::mask_from(&[]) } else { L::mask_from(&input.back_facing[start..end]) };
+        let mut surf = base;
+        if let Some(t) = input.tint {
+            surf.diffuse = surf.diffuse.mul(V3::new(ld(t[0], 1.0), ld(t[1], 1.0), ld(t[2], 1.0)));
+        }
+        let terms = shade_point(&prepared, options, &eye_t, p, nrm, back, &surf);
+        let c = sum_terms(&terms, options.terms);
+        c.x.store(&mut out[0][start..end]);
+        c.y.store(&mut out[1][start..end]);
+        c.z.store(&mut out[2][start..end]);
+        start = end;
+    }
+}
+
+#[inline(always)]
+pub(crate) fn sum_terms<L: crate::real::Real>(t: &TermsT<L>, set: TermSet) -> V3<L> {
+    let mut c = V3::zero();
+    if set.ambient {
+        c = c.add(t.ambient);
+    }
+    if set.diffuse {
+        c = c.add(t.diffuse);
+    }
+    if set.specular {
+        c = c.add(t.specular);
+    }
+    if set.emissive {
+        c = c.add(t.emissive);
+    }
+    c
+}

@@ -1,0 +1,223 @@
+//! The scalar abstraction the lighting equation is written over.
+//!
+//! The equation in [`crate::equation`] is written once, generic over [`Real`], and instantiated
+//! for `f64` (the reference), `f32` (the fast scalar path) and the SIMD lanes of
+//! [`crate::lanes`] (8 or 16 `f32` points per instruction). Conditionals are written as masks and
+//! [`Real::select`], so the same source is branch-free on lanes and plain on scalars.
+
+use core::ops::{Add, Div, Mul, Neg, Sub};
+
+/// A boolean per lane: `bool` for scalars, a bit mask for SIMD lanes.
+pub trait Mask: Copy {
+    /// Lane-wise logical and.
+    fn and(self, other: Self) -> Self;
+    /// Lane-wise logical or.
+    fn or(self, other: Self) -> Self;
+    /// Lane-wise logical not.
+    fn not(self) -> Self;
+}
+
+impl Mask for bool {
+    #[inline(always)]
+    fn and(self, other: Self) -> Self {
+        self & other
+    }
+    #[inline(always)]
+    fn or(self, other: Self) -> Self {
+        self | other
+    }
+    #[inline(always)]
+    fn not(self) -> Self {
+        !self
+    }
+}
+
+/// A real number, or a lane of real numbers, in some precision.
+///
+/// Implemented for `f32`, `f64`, [`crate::lanes::F32x8`] and [`crate::lanes::F32x16`].
+pub trait Real:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
+{
+    /// The per-lane boolean type.
+    type Mask: Mask;
+    /// The value `v` in every lane (rounded to the precision).
+    fn splat(v: f64) -> Self;
+    /// The `f32` value `v` in every lane (exact for every implementor).
+    fn from_f32(v: f32) -> Self;
+    /// Lane-wise maximum; if one operand is NaN the other is returned.
+    fn max(self, other: Self) -> Self;
+    /// Lane-wise minimum; if one operand is NaN the other is returned.
+    fn min(self, other: Self) -> Self;
+    /// Absolute value.
+    fn abs(self) -> Self;
+    /// Square root.
+    fn sqrt(self) -> Self;
+    /// e^self; 0 for −∞ and for results below the smallest normal number.
+    fn exp(self) -> Self;
+    /// ln(1 + self), accurate for small `self`; −∞ at −1.
+    fn ln_1p(self) -> Self;
+    /// `self > other`.
+    fn gt(self, other: Self) -> Self::Mask;
+    /// `self >= other`.
+    fn ge(self, other: Self) -> Self::Mask;
+    /// `self < other`.
+    fn lt(self, other: Self) -> Self::Mask;
+    /// `self == other`.
+    fn eq(self, other: Self) -> Self::Mask;
+    /// The lane is finite (neither NaN nor ±∞).
+    fn is_finite(self) -> Self::Mask;
+    /// `a` where `m` holds, else `b`.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+}
+
+macro_rules! impl_real_scalar {
+    ($t:ty) => {
+        impl Real for $t {
+            type Mask = bool;
+            #[inline(always)]
+            fn splat(v: f64) -> Self {
+                v as $t
+            }
+            #[inline(always)]
+            fn from_f32(v: f32) -> Self {
+                v as $t
+            }
+            #[inline(always)]
+            fn max(self, other: Self) -> Self {
+                <$t>::max(self, other)
+            }
+            #[inline(always)]
+            fn min(self, other: Self) -> Self {
+                <$t>::min(self, other)
+            }
+            #[inline(always)]
+            fn abs(self) -> Self {
+                <$t>::abs(self)
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+            #[inline(always)]
+            fn exp(self) -> Self {
+                let e = <$t>::exp(self);
+                if e < <$t>::MIN_POSITIVE { 0.0 } else { e }
+            }
+            #[inline(always)]
+            fn ln_1p(self) -> Self {
+                <$t>::ln_1p(self)
+            }
+            #[inline(always)]
+            fn gt(self, other: Self) -> bool {
+                self > other
+            }
+            #[inline(always)]
+            fn ge(self, other: Self) -> bool {
+                self >= other
+            }
+            #[inline(always)]
+            fn lt(self, other: Self) -> bool {
+                self < other
+            }
+            #[inline(always)]
+            fn eq(self, other: Self) -> bool {
+                self == other
+            }
+            #[inline(always)]
+            fn is_finite(self) -> bool {
+                <$t>::is_finite(self)
+            }
+            #[inline(always)]
+            fn select(m: bool, a: Self, b: Self) -> Self {
+                if m { a } else { b }
+            }
+        }
+    };
+}
+
+impl_real_scalar!(f32);
+impl_real_scalar!(f64);
+
+/// A 3-vector of [`Real`]s: one point, or one point per lane (structure of arrays).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct V3<T> {
+    /// x component.
+    pub x: T,
+    /// y component.
+    pub y: T,
+    /// z component.
+    pub z: T,
+}
+
+impl<T: Real> V3<T> {
+    /// A vector from its components.
+    #[inline(always)]
+    pub fn new(x: T, y: T, z: T) -> Self {
+        V3 { x, y, z }
+    }
+    /// The `f32` vector `v` in every lane.
+    #[inline(always)]
+    pub fn from_vec3(v: glam::Vec3) -> Self {
+        V3::new(T::from_f32(v.x), T::from_f32(v.y), T::from_f32(v.z))
+    }
+    /// The zero vector.
+    #[inline(always)]
+    pub fn zero() -> Self {
+        let z = T::splat(0.0);
+        V3::new(z, z, z)
+    }
+    /// Dot product.
+    #[inline(always)]
+    pub fn dot(self, o: Self) -> T {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    /// Component-wise product (the ⊗ of the lighting equation).
+    #[inline(always)]
+    pub fn mul(self, o: Self) -> Self {
+        V3::new(self.x * o.x, self.y * o.y, self.z * o.z)
+    }
+    /// Multiplication by a scalar.
+    #[inline(always)]
+    pub fn scale(self, s: T) -> Self {
+        V3::new(self.x * s, self.y * s, self.z * s)
+    }
+    /// Sum.
+    #[inline(always)]
+    pub fn add(self, o: Self) -> Self {
+        V3::new(self.x + o.x, self.y + o.y, self.z + o.z)
+    }
+    /// Difference.
+    #[inline(always)]
+    pub fn sub(self, o: Self) -> Self {
+        V3::new(self.x - o.x, self.y - o.y, self.z - o.z)
+    }
+    /// Negation.
+    #[inline(always)]
+    pub fn neg(self) -> Self {
+        V3::new(-self.x, -self.y, -self.z)
+    }
+    /// Lane-wise choice between two vectors.
+    #[inline(always)]
+    pub fn select(m: T::Mask, a: Self, b: Self) -> Self {
+        V3::new(T::select(m, a.x, b.x), T::select(m, a.y, b.y), T::select(m, a.z, b.z))
+    }
+    /// Length and direction, robust to denormal, huge and non-finite input.
+    ///
+    /// The vector is first divided by its largest absolute component, so that neither the
+    /// squares of tiny (denormal) components underflow nor those of huge ones overflow.
+    /// Returns `(unit, length, valid)`; where `valid` is false (zero, NaN or infinite input),
+    /// `unit` and `length` are zero.
+    #[inline(always)]
+    pub fn robust_normalize(self) -> (Self, T, T::Mask) {
+        let zero = T::splat(0.0);
+        let m = self.x.abs().max(self.y.abs()).max(self.z.abs());
+        let finite = self.x.is_finite().and(self.y.is_finite()).and(self.z.is_finite());
+        let valid = m.gt(zero).and(finite);
+        let safe_m = T::select(valid, m, T::splat(1.0));
+        let s = V3::new(self.x / safe_m, self.y / safe_m, self.z / safe_m);
+        let l = s.dot(s).sqrt();
+        let inv = T::splat(1.0) / l;
+        let unit = V3::select(valid, s.scale(inv), V3::zero());
+        (unit, T::select(valid, m * l, zero), valid)
+    }
+}
