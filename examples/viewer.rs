@@ -1,0 +1,2 @@
+//! Placeholder: the interactive wgpu viewer (filled in by the render-wgpu work).
+fn main() {}
