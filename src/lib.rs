@@ -1,1 +1,51 @@
-//! kappa
+//! kappa: a small, modular, ECS-style renderer of classic local illumination
+//! (κ = c_a + I_d·c_d + I_s·c_s).
+//!
+//! This facade ties the crates together: [`scene`] (the hecs world, glTF and scene-file
+//! loading, the lighting system) gathers a backend-neutral [`material::Frame`], and a
+//! [`Backend`] draws it. Backends are cargo features: `cpu` (default, the `raster-cpu`
+//! software rasterizer) and `wgpu` (the `render-wgpu` GPU backend); with both enabled the
+//! backend is chosen at run time ([`BackendChoice`]).
+//!
+//! # Example: embed kappa in a game loop
+//! ```
+//! use kappa::{material::{Camera, Material, Mesh}, scene::{LightSource, MeshHandle, Scene, Transform}};
+//! use kappa::lighting_math::Light;
+//! use kappa::glam::Vec3;
+//!
+//! let mut scene = Scene::new();
+//! scene.set_size(64, 48);
+//! let quad = MeshHandle::new(Mesh {
+//!     positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)],
+//!     normals: vec![Vec3::Z; 4],
+//!     colors: None,
+//!     indices: vec![0, 1, 2, 0, 2, 3],
+//! });
+//! let _wall = scene.world.spawn((quad, Transform::default(), Material::preset("red_plastic").unwrap()));
+//! let lamp = scene.world.spawn((LightSource(Light::point(Vec3::new(0.0, 0.0, 2.0), Vec3::ONE, 1.0)), Transform::default()));
+//! scene.world.spawn((Camera { eye: Vec3::new(0.0, 0.0, 4.0), ..Camera::default() },));
+//!
+//! let mut backend = kappa::select_backend(kappa::BackendChoice::Auto).unwrap().backend;
+//! for frame_number in 0..2 {
+//!     // Move the light each frame, then gather and render.
+//!     scene.world.get::<&mut Transform>(lamp).unwrap().translation.x = frame_number as f32 * 0.5;
+//!     let (frame, report) = scene.frame();
+//!     assert_eq!(report.draws, 1);
+//!     let image = backend.render(&frame).unwrap();
+//!     let centre = ((24 * 64 + 32) * 4) as usize;
+//!     assert!(image.rgba8[centre] > 100 && image.rgba8[centre + 1] < 50, "the wall is lit red");
+//! }
+//! ```
+
+pub use lighting_math;
+pub use material;
+pub use scene;
+pub use scene::{glam, hecs};
+
+mod backend;
+mod error;
+mod output;
+
+pub use backend::{select_backend, Backend, BackendChoice, Selected};
+pub use error::Error;
+pub use output::{render_scene, save_png};

@@ -1,1 +1,151 @@
-fn main() {}
+//! The `kappa` command: render, benchmark and inspect scenes.
+
+mod args;
+
+use args::{Command, Options};
+use kappa::scene::Scene;
+use kappa::{select_backend, Error};
+use std::process::ExitCode;
+use std::time::Instant;
+
+fn main() -> ExitCode {
+    // A bug must still end in one clear line, not a backtrace.
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("kappa: internal error (please report): {info}");
+    }));
+    let argv: Vec<String> = std::env::args().skip(1).collect();
+    let cmd = match args::parse(&argv) {
+        Ok(c) => c,
+        Err(msg) => {
+            eprintln!("kappa: {msg}\n\n{}", args::USAGE);
+            return ExitCode::from(2);
+        }
+    };
+    match run(cmd) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("kappa: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cmd: Command) -> Result<(), Error> {
+    match cmd {
+        Command::Help => {
+            println!("{}", args::USAGE);
+            Ok(())
+        }
+        Command::Version => {
+            println!("kappa {}", env!("CARGO_PKG_VERSION"));
+            Ok(())
+        }
+        Command::Render { opts, out } => render(&opts, &out),
+        Command::Bench { opts, frames } => bench(&opts, frames),
+        Command::Info { opts } => info(&opts),
+    }
+}
+
+fn load(opts: &Options) -> Result<Scene, Error> {
+    let mut scene = Scene::load(&opts.scene)?;
+    if opts.width.is_some() || opts.height.is_some() {
+        let o = scene.settings.output;
+        scene.set_size(opts.width.unwrap_or(o.width), opts.height.unwrap_or(o.height));
+    }
+    if let Some(mode) = opts.shading {
+        scene.force_shading(mode);
+    }
+    Ok(scene)
+}
+
+fn backend(opts: &Options) -> Result<Box<dyn kappa::Backend>, Error> {
+    let selected = select_backend(opts.backend)?;
+    if let Some(note) = selected.fallback {
+        eprintln!("kappa: {note}");
+    }
+    Ok(selected.backend)
+}
+
+fn render(opts: &Options, out: &std::path::Path) -> Result<(), Error> {
+    let mut scene = load(opts)?;
+    let mut backend = backend(opts)?;
+    let (image, report) = kappa::render_scene(&mut scene, backend.as_mut())?;
+    kappa::save_png(&image, out)?;
+    println!(
+        "rendered {} ({}x{}, {} draws, {} triangles, {} lights) with {} to {}",
+        opts.scene.display(),
+        image.width,
+        image.height,
+        report.draws,
+        report.triangles,
+        report.lights.total(),
+        backend.description(),
+        out.display()
+    );
+    Ok(())
+}
+
+/// The nearest-rank percentile `p` (0..=100) of sorted values.
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    let rank = ((p / 100.0 * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+    sorted[rank - 1]
+}
+
+fn bench(opts: &Options, frames: usize) -> Result<(), Error> {
+    let mut scene = load(opts)?;
+    let mut backend = backend(opts)?;
+    let (frame, report) = scene.frame();
+    println!(
+        "scene: {} ({}x{}, {} draws, {} triangles, {} lights)",
+        opts.scene.display(),
+        frame.output.width,
+        frame.output.height,
+        report.draws,
+        report.triangles,
+        report.lights.total()
+    );
+    println!("backend: {}", backend.description());
+    let warmup = frames.clamp(1, 3);
+    for _ in 0..warmup {
+        let (frame, _) = scene.frame();
+        backend.render(&frame)?;
+    }
+    let mut times = Vec::with_capacity(frames);
+    for _ in 0..frames {
+        let start = Instant::now();
+        let (frame, _) = scene.frame();
+        let image = backend.render(&frame)?;
+        std::hint::black_box(&image);
+        times.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    times.sort_by(f64::total_cmp);
+    let median = percentile(&times, 50.0);
+    println!("warm-up: {warmup} frames; measured: {frames} frames (gather + render each)");
+    println!("median: {median:.3} ms");
+    println!("p95: {:.3} ms", percentile(&times, 95.0));
+    println!("ms_per_frame {median:.3}");
+    Ok(())
+}
+
+fn info(opts: &Options) -> Result<(), Error> {
+    let mut scene = load(opts)?;
+    let (frame, report) = scene.frame();
+    let r = &scene.report;
+    println!("file: {}", r.file.display());
+    println!("camera: {:?} (eye {}, target {})", r.camera, frame.camera.eye, frame.camera.target);
+    println!("output: {}x{}", frame.output.width, frame.output.height);
+    if r.default_lights_added {
+        println!("default lights added (the file has none)");
+    }
+    for (path, g) in &r.gltf {
+        println!("gltf: {}", path.display());
+        for s in &g.skipped_primitives {
+            println!("  skipped: {s}");
+        }
+        for s in &g.ignored {
+            println!("  ignored: {s}");
+        }
+    }
+    println!("{report}");
+    Ok(())
+}

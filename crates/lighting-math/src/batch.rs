@@ -6,11 +6,11 @@
 // because the feature was detected at run time (`is_x86_feature_detected!`) before the call.
 #![allow(unsafe_code)]
 
+use crate::Surface;
 use crate::equation::{EyeT, Prepared, SurfaceT, TermsT, shade_point};
 use crate::lanes::{F32x8, F32x16, Lanes};
 use crate::options::{LightingOptions, TermSet};
-use crate::real::V3;
-use crate::{Light, Surface};
+use crate::real::{FromScalar, V3};
 
 /// The instruction set a batch runs on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -130,7 +130,10 @@ impl std::error::Error for BatchLengthError {}
 
 fn check_lengths(input: &BatchInput, out: &[&mut [f32]; 3]) -> Result<(), BatchLengthError> {
     let n = input.len();
-    let mut arrays: Vec<(&'static str, usize)> = vec![
+    // Optional arrays absent from the input are given the expected length (no allocation).
+    let back = if input.back_facing.is_empty() { n } else { input.back_facing.len() };
+    let tint = input.tint.map_or([n; 3], |t| [t[0].len(), t[1].len(), t[2].len()]);
+    let arrays = [
         ("position.y", input.position[1].len()),
         ("position.z", input.position[2].len()),
         ("normal.x", input.normal[0].len()),
@@ -139,13 +142,11 @@ fn check_lengths(input: &BatchInput, out: &[&mut [f32]; 3]) -> Result<(), BatchL
         ("out.r", out[0].len()),
         ("out.g", out[1].len()),
         ("out.b", out[2].len()),
+        ("back_facing", back),
+        ("tint.r", tint[0]),
+        ("tint.g", tint[1]),
+        ("tint.b", tint[2]),
     ];
-    if !input.back_facing.is_empty() {
-        arrays.push(("back_facing", input.back_facing.len()));
-    }
-    if let Some(t) = input.tint {
-        arrays.extend([("tint.r", t[0].len()), ("tint.g", t[1].len()), ("tint.b", t[2].len())]);
-    }
     match arrays.into_iter().find(|(_, len)| *len != n) {
         Some((array, found)) => Err(BatchLengthError { expected: n, array, found }),
         None => Ok(()),
@@ -154,9 +155,9 @@ fn check_lengths(input: &BatchInput, out: &[&mut [f32]; 3]) -> Result<(), BatchL
 
 /// Shades every point of `input` and writes the sum of `options.terms` to `out` (linear RGB).
 pub(crate) fn shade_batch(
-    lights: &[Light],
+    lights: &[Prepared<f32>],
     options: &LightingOptions,
-    eye: &crate::Eye,
+    eye: &EyeT<f32>,
     level: SimdLevel,
     input: &BatchInput,
     surface: &Surface,
@@ -180,9 +181,9 @@ pub(crate) fn shade_batch(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 fn kernel_avx512(
-    lights: &[Light],
+    lights: &[Prepared<f32>],
     options: &LightingOptions,
-    eye: &crate::Eye,
+    eye: &EyeT<f32>,
     input: &BatchInput,
     surface: &Surface,
     out: &mut [&mut [f32]; 3],
@@ -193,9 +194,9 @@ fn kernel_avx512(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn kernel_avx2(
-    lights: &[Light],
+    lights: &[Prepared<f32>],
     options: &LightingOptions,
-    eye: &crate::Eye,
+    eye: &EyeT<f32>,
     input: &BatchInput,
     surface: &Surface,
     out: &mut [&mut [f32]; 3],
@@ -204,16 +205,15 @@ fn kernel_avx2(
 }
 
 #[inline(always)]
-fn kernel<L: Lanes>(
-    lights: &[Light],
+fn kernel<L: Lanes + FromScalar<f32>>(
+    lights: &[Prepared<f32>],
     options: &LightingOptions,
-    eye: &crate::Eye,
+    eye: &EyeT<f32>,
     input: &BatchInput,
     surface: &Surface,
     out: &mut [&mut [f32]; 3],
 ) {
-    let prepared: Vec<Prepared<L>> = lights.iter().map(Prepared::new).collect();
-    let eye_t = EyeT { position: V3::from_vec3(eye.position), backward: V3::from_vec3(eye.backward) };
+    let eye_t = eye.lift::<L>();
     let base = SurfaceT::<L>::splat(surface);
     let n = input.len();
     let mut start = 0;
@@ -228,8 +228,10 @@ fn kernel<L: Lanes>(
         if let Some(t) = input.tint {
             surf.diffuse = surf.diffuse.mul(V3::new(ld(t[0], 1.0), ld(t[1], 1.0), ld(t[2], 1.0)));
         }
-        let terms = shade_point(&prepared, options, &eye_t, p, nrm, back, &surf);
+        let terms = shade_point(lights, options, &eye_t, p, nrm, back, &surf);
         let c = sum_terms(&terms, options.terms);
+        let m = L::splat(f32::MAX as f64);
+        let c = V3::new(c.x.min(m), c.y.min(m), c.z.min(m));
         c.x.store(&mut out[0][start..end]);
         c.y.store(&mut out[1][start..end]);
         c.z.store(&mut out[2][start..end]);

@@ -23,10 +23,19 @@
 //! - **Unnormalised normal**: normalised first.
 //! - **Tiny, huge and denormal vectors**: every normalisation divides by the largest component
 //!   first ([`V3::robust_normalize`]), so neither squares underflow nor overflow.
+//! - **Unnormalised light directions and eye axis**: normalised (in `f64`) when prepared. A zero
+//!   or non-finite direction, or a non-finite light position, makes the light light nothing
+//!   (all three of its colours count as 0).
+//! - **Negative or NaN σ or cone exponent** (invalid input, rejected by validation): taken as 0.
+//! - **Overflow**: every colour product `l⊗m` and every term saturates at [`f32::MAX`] (in both
+//!   precisions, so the reference agrees), and distances at `f32::MAX`: huge finite colours
+//!   give huge finite results, never ∞ and never ∞·0 = NaN. Attenuation never exceeds 10³⁰.
+//! - **A light offset that overflows `f32`** (`|light − point|` beyond 3.4·10³⁸) counts as
+//!   `d = 0` (the vector cannot be represented); scenes are expected to stay far below that.
 
 use crate::light::{Attenuation, Cone, Light, LightKind, MIN_ATTENUATION_DENOMINATOR};
 use crate::options::{LightingOptions, Specular, Viewer};
-use crate::real::{Mask, Real, V3};
+use crate::real::{FromScalar, Mask, Real, V3};
 use crate::surface::Surface;
 
 /// A light prepared for evaluation in precision `T`: cosines computed, values splatted.
@@ -60,7 +69,7 @@ struct PreparedCone<T> {
 
 #[derive(Clone, Copy, Debug)]
 enum ConeForm<T> {
-    Classic { cos_cutoff: T, exponent: T },
+    Classic { one_minus_cos_cutoff: T, exponent: T },
     Smooth { cos_outer: T, inv_span: T },
 }
 
@@ -69,21 +78,48 @@ fn cos_deg(deg: f32) -> f64 {
     if deg == 90.0 { 0.0 } else { (deg as f64).to_radians().cos() }
 }
 
+/// 1 − cos of an angle in degrees, as 2·sin²(θ/2) in f64 (no cancellation near 0°), 1 at 90°.
+fn one_minus_cos_deg(deg: f32) -> f64 {
+    if deg == 90.0 { 1.0 } else { 2.0 * ((deg as f64).to_radians() * 0.5).sin().powi(2) }
+}
+
+/// `v` normalised in `f64` and rounded to `T`; `None` for a zero or non-finite vector.
+fn unit<T: Real>(v: glam::Vec3) -> Option<V3<T>> {
+    let d = v.as_dvec3();
+    let m = d.abs().max_element();
+    if !d.is_finite() || m == 0.0 {
+        return None;
+    }
+    let u = (d / m).normalize();
+    Some(V3::new(T::splat(u.x), T::splat(u.y), T::splat(u.z)))
+}
+
 impl<T: Real> Prepared<T> {
     /// Prepares `light` for precision `T`.
     pub fn new(light: &Light) -> Self {
         let v = V3::<T>::from_vec3;
+        // Where the geometry is unusable (zero or non-finite direction, non-finite position), the
+        // light lights nothing: its colours count as zero, and its geometry is replaced by a harmless one.
+        let mut usable = true;
+        let mut dir = |d: glam::Vec3| {
+            unit::<T>(d).unwrap_or_else(|| {
+                usable = false;
+                V3::new(T::splat(0.0), T::splat(-1.0), T::splat(0.0))
+            })
+        };
         let kind = match light.kind {
             LightKind::Ambient => PreparedKind::Ambient,
-            LightKind::Directional { direction } => PreparedKind::Directional { to_light: v(-direction) },
+            LightKind::Directional { direction } => PreparedKind::Directional { to_light: dir(direction).neg() },
             LightKind::Point { position, attenuation } => {
                 PreparedKind::Positional { position: v(position), attenuation: prepare_att(attenuation), spot: None }
             }
             LightKind::Spot { position, direction, attenuation, cone } => {
+                let axis = dir(direction);
                 let form = match cone {
-                    Cone::Classic { cutoff_deg, exponent } => {
-                        ConeForm::Classic { cos_cutoff: T::splat(cos_deg(cutoff_deg)), exponent: T::from_f32(exponent) }
-                    }
+                    Cone::Classic { cutoff_deg, exponent } => ConeForm::Classic {
+                        one_minus_cos_cutoff: T::splat(one_minus_cos_deg(cutoff_deg)),
+                        exponent: T::from_f32(exponent.max(0.0)),
+                    },
                     Cone::Smooth { inner_deg, outer_deg } => {
                         let (ci, co) = (cos_deg(inner_deg), cos_deg(outer_deg));
                         ConeForm::Smooth { cos_outer: T::splat(co), inv_span: T::splat(1.0 / (ci - co).max(0.001)) }
@@ -92,11 +128,18 @@ impl<T: Real> Prepared<T> {
                 PreparedKind::Positional {
                     position: v(position),
                     attenuation: prepare_att(attenuation),
-                    spot: Some(PreparedCone { axis: v(direction), form }),
+                    spot: Some(PreparedCone { axis, form }),
                 }
             }
         };
-        Prepared { kind, ambient: v(light.ambient), diffuse: v(light.diffuse), specular: v(light.specular) }
+        let usable = usable && light.position().is_none_or(|p| p.is_finite());
+        let colour = |c: glam::Vec3| if usable { v(c) } else { V3::zero() };
+        Prepared {
+            kind,
+            ambient: colour(light.ambient),
+            diffuse: colour(light.diffuse),
+            specular: colour(light.specular),
+        }
     }
 }
 
@@ -136,7 +179,8 @@ impl<T: Real> SurfaceT<T> {
             diffuse: V3::from_vec3(s.diffuse),
             specular: V3::from_vec3(s.specular),
             emissive: V3::from_vec3(s.emissive),
-            shininess: T::from_f32(s.shininess),
+            // Negative and NaN σ are invalid input; `max` maps both to 0 (NaN falls to the 0).
+            shininess: T::from_f32(s.shininess.max(0.0)),
         }
     }
 }
@@ -159,8 +203,30 @@ pub struct TermsT<T> {
 pub struct EyeT<T> {
     /// Eye position.
     pub position: V3<T>,
-    /// Camera backward axis.
+    /// Camera backward axis, unit length.
     pub backward: V3<T>,
+}
+
+impl<T: Real> EyeT<T> {
+    /// Prepares `eye`: the backward axis is normalised in `f64` (+Z where it is zero or non-finite).
+    pub fn new(eye: &crate::Eye) -> Self {
+        let backward = unit(eye.backward).unwrap_or(V3::new(T::splat(0.0), T::splat(0.0), T::splat(1.0)));
+        EyeT { position: V3::from_vec3(eye.position), backward }
+    }
+
+    /// The same eye in the lanes of `L`.
+    #[inline(always)]
+    pub fn lift<L: FromScalar<T>>(&self) -> EyeT<L> {
+        let v = |v: V3<T>| V3::new(L::lift(v.x), L::lift(v.y), L::lift(v.z));
+        EyeT { position: v(self.position), backward: v(self.backward) }
+    }
+}
+
+/// `v` saturated at `f32::MAX` (see the module docs: overflow).
+#[inline(always)]
+fn sat<T: Real>(v: V3<T>) -> V3<T> {
+    let m = T::splat(f32::MAX as f64);
+    V3::new(v.x.min(m), v.y.min(m), v.z.min(m))
 }
 
 /// `x^σ` for `x = 1 − u` (`u = 1 − x` given without cancellation), `0 ≤ x ≤ 1`; `0⁰ = 1`.
@@ -178,8 +244,8 @@ fn pow_one_minus<T: Real>(u: T, sigma: T) -> T {
 ///
 /// `normal` need not be unit length; `back_facing` flips it when `options.two_sided`.
 #[inline(always)]
-pub fn shade_point<T: Real>(
-    lights: &[Prepared<T>],
+pub fn shade_point<S: Real, T: FromScalar<S>>(
+    lights: &[Prepared<S>],
     options: &LightingOptions,
     eye: &EyeT<T>,
     position: V3<T>,
@@ -197,27 +263,30 @@ pub fn shade_point<T: Real>(
         }
         Viewer::Infinite => eye.backward,
     };
-    let mut ambient = V3::from_vec3(options.global_ambient).mul(surface.ambient);
+    let mut ambient = sat(V3::from_vec3(options.global_ambient).mul(surface.ambient));
     let mut diffuse = V3::zero();
     let mut specular = V3::zero();
     for light in lights {
+        // Each value is broadcast where it is used (no lifted copy of the light is built).
+        let lv = |v: V3<S>| V3::new(T::lift(v.x), T::lift(v.y), T::lift(v.z));
         let (l, weight) = match light.kind {
             PreparedKind::Ambient => {
-                ambient = ambient.add(light.ambient.mul(surface.ambient));
+                ambient = ambient.add(sat(lv(light.ambient).mul(surface.ambient)));
                 continue;
             }
-            PreparedKind::Directional { to_light } => (to_light, T::splat(1.0)),
+            PreparedKind::Directional { to_light } => (lv(to_light), T::splat(1.0)),
             PreparedKind::Positional { position: lp, attenuation, spot } => {
-                let (l, d, ok) = lp.sub(position).robust_normalize();
+                let (l, d, ok) = lv(lp).sub(position).robust_normalize();
                 let l = V3::select(ok, l, n);
+                let d = d.min(T::splat(f32::MAX as f64));
                 (l, attenuate(attenuation, d) * cone(spot, l))
             }
         };
-        ambient = ambient.add(light.ambient.mul(surface.ambient).scale(weight));
+        ambient = ambient.add(sat(lv(light.ambient).mul(surface.ambient)).scale(weight));
         let ndl = n.dot(l);
         let lit = ndl.gt(zero).and(n_valid);
         let lambert = T::select(lit, ndl, zero);
-        diffuse = diffuse.add(light.diffuse.mul(surface.diffuse).scale(weight * lambert));
+        diffuse = diffuse.add(sat(lv(light.diffuse).mul(surface.diffuse)).scale(weight * lambert));
         let u = match options.specular {
             Specular::Blinn => {
                 let (h, _, h_ok) = l.add(e).robust_normalize();
@@ -231,20 +300,22 @@ pub fn shade_point<T: Real>(
             }
         };
         let s = T::select(lit, pow_one_minus(u, surface.shininess), zero);
-        specular = specular.add(light.specular.mul(surface.specular).scale(weight * s));
+        specular = specular.add(sat(lv(light.specular).mul(surface.specular)).scale(weight * s));
     }
-    TermsT { ambient, diffuse, specular, emissive: surface.emissive }
+    TermsT { ambient: sat(ambient), diffuse: sat(diffuse), specular: sat(specular), emissive: sat(surface.emissive) }
 }
 
 #[inline(always)]
-fn attenuate<T: Real>(a: PreparedAttenuation<T>, d: T) -> T {
+fn attenuate<S: Real, T: FromScalar<S>>(a: PreparedAttenuation<S>, d: T) -> T {
     let one = T::splat(1.0);
     let floor = T::splat(MIN_ATTENUATION_DENOMINATOR);
     match a {
         PreparedAttenuation::None => one,
-        PreparedAttenuation::Classic { kc, kl, kq } => one / (kc + kl * d + kq * d * d).max(floor),
+        PreparedAttenuation::Classic { kc, kl, kq } => {
+            one / (T::lift(kc) + T::lift(kl) * d + T::lift(kq) * d * d).max(floor)
+        }
         PreparedAttenuation::Range { inv_range } => {
-            let q = d * inv_range;
+            let q = d * T::lift(inv_range);
             let q2 = q * q;
             let window = (one - q2 * q2).max(T::splat(0.0)).min(one);
             window / (d * d).max(floor)
@@ -253,20 +324,25 @@ fn attenuate<T: Real>(a: PreparedAttenuation<T>, d: T) -> T {
 }
 
 #[inline(always)]
-fn cone<T: Real>(spot: Option<PreparedCone<T>>, l: V3<T>) -> T {
+fn cone<S: Real, T: FromScalar<S>>(spot: Option<PreparedCone<S>>, l: V3<T>) -> T {
     let Some(c) = spot else { return T::splat(1.0) };
     let zero = T::splat(0.0);
-    let cos_theta = -l.dot(c.axis);
+    let axis = V3::new(T::lift(c.axis.x), T::lift(c.axis.y), T::lift(c.axis.z));
+    let cos_theta = -l.dot(axis);
     match c.form {
-        ConeForm::Classic { cos_cutoff, exponent } => {
-            // 1 − cos θ = |(−L) − axis|²/2, exact near the axis.
-            let w = l.neg().sub(c.axis);
-            let u = w.dot(w) * T::splat(0.5);
-            let inside = cos_theta.ge(cos_cutoff).and(cos_theta.ge(zero));
-            T::select(inside, pow_one_minus(u, exponent), zero)
+        ConeForm::Classic { one_minus_cos_cutoff, exponent } => {
+            // u = 1 − cos θ as |(−L) − axis|²/2 near the axis (where 1 − cos θ would cancel, and
+            // f32's cos θ cannot tell angles below ~0.02° from 0); away from it, 1 − cos θ itself,
+            // so that cos θ = 0 gives exactly 0^exponent. Inside where u ≤ 1 − cos cutoff.
+            let w = l.neg().sub(axis);
+            let half = T::splat(0.5);
+            let u = T::select(cos_theta.lt(half), T::splat(1.0) - cos_theta, w.dot(w) * half);
+            let limit = T::lift(one_minus_cos_cutoff);
+            let inside = u.lt(limit).or(u.eq(limit)).and(cos_theta.ge(zero));
+            T::select(inside, pow_one_minus(u, T::lift(exponent)), zero)
         }
         ConeForm::Smooth { cos_outer, inv_span } => {
-            let t = ((cos_theta - cos_outer) * inv_span).max(zero).min(T::splat(1.0));
+            let t = ((cos_theta - T::lift(cos_outer)) * T::lift(inv_span)).max(zero).min(T::splat(1.0));
             t * t
         }
     }

@@ -5,7 +5,7 @@
 //! LLVM turns each operation into one vector instruction. `exp` and `ln_1p` are polynomial
 //! approximations (Cephes `expf`/`logf`, relative error below 2·10⁻⁷) so that they vectorise too.
 
-use crate::real::{Mask, Real};
+use crate::real::{FromScalar, Mask, Real};
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
 /// Lane types that load from and store to slices (the SoA batch entry point's I/O).
@@ -76,13 +76,21 @@ macro_rules! lanes {
             /// Loads lanes from a slice; missing lanes are filled with `fill`.
             #[inline(always)]
             pub fn load(s: &[f32], fill: f32) -> Self {
-                $name(core::array::from_fn(|i| s.get(i).copied().unwrap_or(fill)))
+                match s.first_chunk::<$n>() {
+                    Some(full) => $name(*full),
+                    None => $name(core::array::from_fn(|i| s.get(i).copied().unwrap_or(fill))),
+                }
             }
             /// Stores the first `min(LANES, s.len())` lanes into a slice.
             #[inline(always)]
             pub fn store(self, s: &mut [f32]) {
-                for (d, v) in s.iter_mut().zip(self.0) {
-                    *d = v;
+                match s.first_chunk_mut::<$n>() {
+                    Some(full) => *full = self.0,
+                    None => {
+                        for (d, v) in s.iter_mut().zip(self.0) {
+                            *d = v;
+                        }
+                    }
                 }
             }
         }
@@ -99,7 +107,19 @@ macro_rules! lanes {
             }
             #[inline(always)]
             fn mask_from(s: &[bool]) -> $mask {
-                $mask(core::array::from_fn(|i| if s.get(i).copied().unwrap_or(false) { u32::MAX } else { 0 }))
+                match s.first_chunk::<$n>() {
+                    Some(full) => $mask(full.map(|b| if b { u32::MAX } else { 0 })),
+                    None => {
+                        $mask(core::array::from_fn(|i| if s.get(i).copied().unwrap_or(false) { u32::MAX } else { 0 }))
+                    }
+                }
+            }
+        }
+
+        impl FromScalar<f32> for $name {
+            #[inline(always)]
+            fn lift(s: f32) -> Self {
+                $name([s; $n])
             }
         }
 
@@ -166,12 +186,12 @@ macro_rules! lanes {
             }
             #[inline(always)]
             fn max(self, o: Self) -> Self {
-                // `a > b ? a : b` with NaN falling to the other operand, as `f32::max` does.
-                self.zip(o, |a, b| if a > b || b.is_nan() { a } else { b })
+                // `f32::max` (LLVM's maxnum: NaN falls to the other operand) vectorises.
+                self.zip(o, f32::max)
             }
             #[inline(always)]
             fn min(self, o: Self) -> Self {
-                self.zip(o, |a, b| if a < b || b.is_nan() { a } else { b })
+                self.zip(o, f32::min)
             }
             #[inline(always)]
             fn abs(self) -> Self {
@@ -225,12 +245,14 @@ macro_rules! lanes {
         }
 
         impl $name {
+            /// Round to nearest for |v| < 2²²: adding 1.5·2²³ leaves the integer in the low
+            /// mantissa bits (pure float and integer lane operations, no saturating casts).
             #[inline(always)]
             fn round_to_int(self) -> [i32; $n] {
-                core::array::from_fn(|i| {
-                    let v = self.0[i];
-                    (v + if v >= 0.0 { 0.5 } else { -0.5 }) as i32
-                })
+                const MAGIC: f32 = 12_582_912.0;
+                let t = self + $name([MAGIC; $n]);
+                let b = t.bits();
+                core::array::from_fn(|i| (b[i] as i32).wrapping_sub(MAGIC.to_bits() as i32))
             }
         }
 
@@ -263,15 +285,11 @@ macro_rules! lanes {
         fn ln_lanes(u: $name) -> $name {
             // u is a positive normal number here (1 + x for x in [-1, 0], or larger).
             let bits = u.bits();
-            let mut e: [i32; $n] = core::array::from_fn(|i| ((bits[i] >> 23) & 0xff) as i32 - 126);
+            let e: [i32; $n] = core::array::from_fn(|i| ((bits[i] >> 23) & 0xff) as i32 - 126);
             let mut m = $name::from_bits(core::array::from_fn(|i| (bits[i] & 0x007f_ffff) | 0x3f00_0000));
             // m in [0.5, 1): move to [sqrt(1/2), sqrt(2)).
             let small = m.lt($name::splat(core::f32::consts::FRAC_1_SQRT_2 as f64));
-            for i in 0..$n {
-                if small.0[i] != 0 {
-                    e[i] -= 1;
-                }
-            }
+            let e: [i32; $n] = core::array::from_fn(|i| e[i] - (small.0[i] & 1) as i32);
             m = $name::select(small, m + m, m) - $name::splat(1.0);
             let z = m * m;
             let mut y = $name::splat(7.037_683_6e-2);

@@ -66,6 +66,8 @@ pub struct Lighting {
     prepared_f64: Vec<Prepared<f64>>,
     options: LightingOptions,
     eye: Eye,
+    eye_f32: EyeT<f32>,
+    eye_f64: EyeT<f64>,
 }
 
 impl Lighting {
@@ -77,6 +79,8 @@ impl Lighting {
             prepared_f64: lights.iter().map(Prepared::new).collect(),
             options,
             eye,
+            eye_f32: EyeT::new(&eye),
+            eye_f64: EyeT::new(&eye),
         }
     }
 
@@ -100,16 +104,16 @@ impl Lighting {
         Lighting::new(lights, self.options, self.eye)
     }
 
-    /// Shades one point in `f32`: the fast scalar path.
+    /// Shades one point in `f32`: the fast scalar path (no allocation).
     ///
     /// `normal` need not be unit length; when `back_facing` and `options.two_sided`, it is flipped.
+    #[inline]
     pub fn shade(&self, position: Vec3, normal: Vec3, back_facing: bool, surface: &Surface) -> Terms {
-        let eye = EyeT { position: V3::from_vec3(self.eye.position), backward: V3::from_vec3(self.eye.backward) };
         let s = SurfaceT::<f32>::splat(surface);
         let t = shade_point(
             &self.prepared,
             &self.options,
-            &eye,
+            &self.eye_f32,
             V3::from_vec3(position),
             V3::from_vec3(normal),
             back_facing,
@@ -121,17 +125,18 @@ impl Lighting {
 
     /// Shades one point in `f64`: the reference, from the same source as [`Lighting::shade`].
     pub fn shade_f64(&self, position: DVec3, normal: DVec3, back_facing: bool, surface: &Surface) -> TermsF64 {
-        let eye = EyeT { position: V3::from_vec3(self.eye.position), backward: V3::from_vec3(self.eye.backward) };
         let s = SurfaceT::<f64>::splat(surface);
         let d = |v: DVec3| V3::new(v.x, v.y, v.z);
         let t: TermsT<f64> =
-            shade_point(&self.prepared_f64, &self.options, &eye, d(position), d(normal), back_facing, &s);
+            shade_point(&self.prepared_f64, &self.options, &self.eye_f64, d(position), d(normal), back_facing, &s);
         let v = |v: V3<f64>| DVec3::new(v.x, v.y, v.z);
         TermsF64 { ambient: v(t.ambient), diffuse: v(t.diffuse), specular: v(t.specular), emissive: v(t.emissive) }
     }
 
     /// Shades every point of `input` on `level` (lowered to what the CPU has) and writes the
-    /// sum of `options.terms` to `out` (linear RGB, one array per channel).
+    /// sum of `options.terms` to `out` (linear RGB, one array per channel), saturated at
+    /// `f32::MAX`. Allocates nothing: the lights prepared by [`Lighting::new`] are broadcast to
+    /// the lanes as they are used.
     pub fn shade_batch(
         &self,
         level: SimdLevel,
@@ -139,6 +144,6 @@ impl Lighting {
         surface: &Surface,
         out: [&mut [f32]; 3],
     ) -> Result<(), BatchLengthError> {
-        batch::shade_batch(&self.lights, &self.options, &self.eye, level, input, surface, out)
+        batch::shade_batch(&self.prepared, &self.options, &self.eye_f32, level, input, surface, out)
     }
 }

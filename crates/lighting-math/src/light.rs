@@ -46,8 +46,10 @@ impl Attenuation {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Cone {
     /// The classic cone: `spot = (cos θ)^exponent` where `cos θ ≥ cos cutoff`, else 0.
-    /// `cutoff_deg` is in `[0, 90]`; 0 lights only the axis itself, 90 the whole half space.
-    /// `0^0` is 1.
+    /// `cutoff_deg` is in `[0, 90]`; 0 lights only the axis itself (points whose direction from
+    /// the light equals the axis in the working precision), 90 the whole half space in front of
+    /// the light (its own plane included, where `spot = 0^exponent`). `0^0` is 1. The test is
+    /// made on `1 − cos θ`, computed without cancellation, so that narrow cones stay exact in f32.
     Classic {
         /// The cone's half angle, in degrees.
         cutoff_deg: f32,
@@ -56,7 +58,8 @@ pub enum Cone {
     },
     /// The smooth cone of glTF `KHR_lights_punctual`: with
     /// `t = clamp((cos θ − cos outer) / max(cos inner − cos outer, 0.001), 0, 1)`, `spot = t²`.
-    /// `0 ≤ inner_deg ≤ outer_deg ≤ 90`; `inner == outer` gives a steep but continuous edge.
+    /// `0 ≤ inner_deg ≤ outer_deg ≤ 90`; `inner == outer` gives a steep but continuous edge
+    /// (a ramp 0.001 wide in cos θ), and `inner == outer == 0` lights nothing (t = 0 on the axis).
     Smooth {
         /// Angle (degrees) inside which the spot is at full strength.
         inner_deg: f32,
@@ -210,10 +213,13 @@ impl Light {
     }
 
     /// Checks that every value is usable: colours finite and ≥ 0, positions finite, directions
-    /// of unit length, attenuation coefficients finite, ≥ 0 and not all zero, range finite and
-    /// > 0, cone angles in range. The equation itself never produces NaN from finite values,
-    /// even when this check fails (a zero direction simply lights nothing), but a scene loader
-    /// should reject what fails it.
+    /// of unit length (within 10⁻³), attenuation coefficients finite, ≥ 0 and not all zero,
+    /// range finite and positive, cone angles in range, `inner_deg ≤ outer_deg`, exponent finite
+    /// and ≥ 0. The first failing field is named in the error.
+    ///
+    /// The equation itself never produces NaN or ∞ from finite values, even when this check
+    /// fails (a zero direction or a non-finite position simply lights nothing, see
+    /// [`crate::equation`]), but a scene loader should reject what fails it.
     pub fn validate(&self) -> Result<(), LightError> {
         let err = |field: &'static str, reason: String| Err(LightError { field, reason });
         for (field, c) in [("ambient", self.ambient), ("diffuse", self.diffuse), ("specular", self.specular)] {

@@ -138,6 +138,27 @@ macro_rules! impl_real_scalar {
 impl_real_scalar!(f32);
 impl_real_scalar!(f64);
 
+/// A [`Real`] that can be built from a scalar of precision `S`: the identity for `f32` and
+/// `f64`, a broadcast for SIMD lanes (which take their lights as prepared in `f32`).
+pub trait FromScalar<S>: Real {
+    /// `s` in every lane.
+    fn lift(s: S) -> Self;
+}
+
+impl FromScalar<f32> for f32 {
+    #[inline(always)]
+    fn lift(s: f32) -> f32 {
+        s
+    }
+}
+
+impl FromScalar<f64> for f64 {
+    #[inline(always)]
+    fn lift(s: f64) -> f64 {
+        s
+    }
+}
+
 /// A 3-vector of [`Real`]s: one point, or one point per lane (structure of arrays).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct V3<T> {
@@ -149,6 +170,9 @@ pub struct V3<T> {
     pub z: T,
 }
 
+// Named methods rather than operator traits: the generic equation reads as plain calls, and
+// `V3` stays a passive struct of lanes.
+#[allow(clippy::should_implement_trait)]
 impl<T: Real> V3<T> {
     /// A vector from its components.
     #[inline(always)]

@@ -19,18 +19,20 @@ macro_rules! terms {
         }
 
         impl $name {
-            /// The colour: the sum of all four terms.
+            /// The colour: the sum of all four terms, saturated at `f32::MAX` like each term.
             pub fn sum(&self) -> $v {
-                self.ambient + self.diffuse + self.specular + self.emissive
+                self.sum_of(TermSet::ALL)
             }
 
-            /// The sum of the terms in `set`.
+            /// The sum of the terms in `set`, saturated at `f32::MAX`, as
+            /// [`Lighting::shade_batch`](crate::Lighting::shade_batch) writes it.
             pub fn sum_of(&self, set: TermSet) -> $v {
                 let pick = |on: bool, v: $v| if on { v } else { <$v>::ZERO };
-                pick(set.ambient, self.ambient)
+                let s = pick(set.ambient, self.ambient)
                     + pick(set.diffuse, self.diffuse)
                     + pick(set.specular, self.specular)
-                    + pick(set.emissive, self.emissive)
+                    + pick(set.emissive, self.emissive);
+                s.min(<$v>::splat(f32::MAX as _))
             }
         }
     };

@@ -195,12 +195,12 @@ impl Mesh {
         if self.normals.len() != n {
             return Err(MeshError::Length { what: "normals", positions: n, found: self.normals.len() });
         }
-        if let Some(c) = &self.colors {
-            if c.len() != n {
-                return Err(MeshError::Length { what: "colors", positions: n, found: c.len() });
-            }
+        if let Some(c) = &self.colors
+            && c.len() != n
+        {
+            return Err(MeshError::Length { what: "colors", positions: n, found: c.len() });
         }
-        if self.indices.len() % 3 != 0 {
+        if !self.indices.len().is_multiple_of(3) {
             return Err(MeshError::IndexCount(self.indices.len()));
         }
         if let Some((at, &index)) = self.indices.iter().enumerate().find(|(_, i)| **i as usize >= n) {

@@ -14,6 +14,8 @@ use lighting_math::Surface;
 /// One row of the table: name, ambient, diffuse, specular, shininess fraction of 128.
 type Row = (&'static str, [f32; 3], [f32; 3], [f32; 3], f32);
 
+// The digits are the table's, cited verbatim (some exceed f32 precision).
+#[allow(clippy::excessive_precision)]
 const TABLE: &[Row] = &[
     ("emerald", [0.0215, 0.1745, 0.0215], [0.07568, 0.61424, 0.07568], [0.633, 0.727811, 0.633], 0.6),
     ("jade", [0.135, 0.2225, 0.1575], [0.54, 0.89, 0.63], [0.316228, 0.316228, 0.316228], 0.1),

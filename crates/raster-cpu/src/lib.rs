@@ -1,1 +1,145 @@
-//! raster-cpu
+//! A tiled, SIMD software rasterizer: the default backend of kappa.
+//!
+//! It draws a backend-neutral [`material::Frame`] (camera, lights, draws of indexed triangle
+//! meshes with a material and a [`material::ShadingMode`] each) into a [`material::Rendered`]
+//! image: RGBA8 encoded as the frame asks, plus the linear colour and the depth buffer.
+//!
+//! # Pipeline
+//! 1. **Vertices**, once per unique vertex and in parallel: clip-space and world-space positions,
+//!    world normals and, for Gouraud draws, the lit colour ([`lighting_math::Lighting::shade`]).
+//! 2. **Setup**, per triangle and in parallel: homogeneous clipping against the near and far
+//!    planes and a guard band, perspective divide, snapping to fixed point with
+//!    [`SUBPIXEL_BITS`] sub-pixel bits, facing from the screen winding (counter-clockwise is
+//!    front; swapped for mirrored transforms), optional back-face culling, degenerate and
+//!    non-finite triangles dropped, flat colours lit once per triangle.
+//! 3. **Binning** into [`TILE`]×[`TILE`] tiles, in submission order.
+//! 4. **Tiles**, in parallel (rayon): exact integer edge functions with the top-left fill rule
+//!    (pixel centres at half-integers) resolve depth (less) into a per-tile visibility buffer
+//!    first; then only the surviving pixels are shaded — per-pixel draws are gathered into
+//!    structure-of-arrays batches for [`lighting_math::Lighting::shade_batch`] (8 or 16 lanes,
+//!    picked at run time), with lights whose range cannot reach the tile's visible points culled.
+//!
+//! [`render_reference`] runs the same rasterization with `f64` interpolation and
+//! [`lighting_math::Lighting::shade_f64`]: the yardstick of the accuracy tests.
+//!
+//! # Example
+//! ```
+//! use glam::{Mat4, Vec3};
+//! use lighting_math::Light;
+//! use material::{Draw, Frame, Material, Output, ShadingMode};
+//! use std::sync::Arc;
+//!
+//! let mut frame = Frame { output: Output { width: 64, height: 48, ..Output::default() }, ..Frame::default() };
+//! frame.lights.push(Light::directional(Vec3::new(-1.0, -1.0, -1.0), Vec3::ONE, 1.0));
+//! frame.draws.push(Draw {
+//!     mesh: Arc::new(raster_cpu::shapes::uv_sphere(1.0, 24, 12)),
+//!     transform: Mat4::IDENTITY,
+//!     material: Material::default(),
+//!     shading: ShadingMode::Phong,
+//! });
+//! let mut renderer = raster_cpu::Renderer::new();
+//! let image = renderer.render(&frame).unwrap();
+//! assert_eq!(image.rgba8.len(), 64 * 48 * 4);
+//! let centre = (24 * 64 + 32) as usize;
+//! assert!(image.depth[centre] < 1.0, "the sphere covers the centre");
+//! assert_eq!(image.depth[0], 1.0, "but not the corner");
+//! ```
+
+mod bin;
+mod clip;
+mod encode;
+mod error;
+mod lights;
+mod pipeline;
+mod precision;
+mod raster;
+mod setup;
+mod shade;
+pub mod shapes;
+#[doc(hidden)]
+pub mod testing;
+mod tile;
+mod tri;
+mod vertex;
+
+pub use error::RasterError;
+pub use tile::TILE;
+pub use tri::SUBPIXEL_BITS;
+
+use lighting_math::SimdLevel;
+use material::{Frame, Rendered};
+use pipeline::Buffers;
+use precision::Precision;
+
+/// The largest supported image side, in pixels.
+pub const MAX_SIDE: u32 = 16384;
+/// The largest supported image, in pixels.
+pub const MAX_PIXELS: u64 = 1 << 26;
+
+/// Counts from the last frame a [`Renderer`] drew.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    /// Draws skipped because their mesh failed [`material::Mesh::validate`].
+    pub draws_skipped: usize,
+    /// Triangles submitted by the valid draws.
+    pub triangles_in: usize,
+    /// Triangles left after culling, clipping and dropping degenerate ones (clipped pieces count
+    /// one each).
+    pub triangles_rasterized: usize,
+    /// Pixels covered by some triangle (each shaded once).
+    pub pixels_visible: usize,
+}
+
+/// The software rasterizer. Holds the SIMD level and the buffers reused from frame to frame;
+/// work runs on rayon's global thread pool.
+#[derive(Debug)]
+pub struct Renderer {
+    level: SimdLevel,
+    buffers: Buffers,
+    stats: RenderStats,
+}
+
+impl Default for Renderer {
+    fn default() -> Self {
+        Renderer::new()
+    }
+}
+
+impl Renderer {
+    /// A renderer on the best SIMD level of this CPU ([`SimdLevel::detect`], which honours
+    /// `KAPPA_SIMD`).
+    pub fn new() -> Renderer {
+        Renderer::with_simd(SimdLevel::detect())
+    }
+
+    /// A renderer on `level` (lowered to what the CPU supports when shading).
+    pub fn with_simd(level: SimdLevel) -> Renderer {
+        let level = if level.lanes() > SimdLevel::best_available().lanes() { SimdLevel::best_available() } else { level };
+        Renderer { level, buffers: Buffers::default(), stats: RenderStats::default() }
+    }
+
+    /// The SIMD level the per-pixel path runs on.
+    pub fn simd_level(&self) -> SimdLevel {
+        self.level
+    }
+
+    /// Renders `frame`. Fails only on an unusable output size or camera; malformed meshes are
+    /// skipped (see [`RenderStats::draws_skipped`]).
+    pub fn render(&mut self, frame: &Frame) -> Result<Rendered, RasterError> {
+        let (image, stats) = pipeline::render_frame(frame, Precision::Fast(self.level), &mut self.buffers)?;
+        self.stats = stats;
+        Ok(image)
+    }
+
+    /// Counts from the last successful [`Renderer::render`].
+    pub fn last_stats(&self) -> RenderStats {
+        self.stats
+    }
+}
+
+/// Renders `frame` with the same rasterization as [`Renderer::render`] but `f64` interpolation
+/// and [`lighting_math::Lighting::shade_f64`] everywhere (no light culling): the reference the
+/// fast path is measured against.
+pub fn render_reference(frame: &Frame) -> Result<Rendered, RasterError> {
+    pipeline::render_frame(frame, Precision::Reference, &mut Buffers::default()).map(|(image, _)| image)
+}

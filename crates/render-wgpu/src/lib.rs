@@ -1,1 +1,79 @@
-//! render-wgpu
+//! render-wgpu: the wgpu (version 30) backend. It draws the very same backend-neutral
+//! [`material::Frame`] as raster-cpu, headless (render to a texture, read back) or into a window
+//! surface, and agrees with it pixel for pixel within a small tolerance.
+//!
+//! # Design
+//! - WGSL lives in `shaders/*.wgsl`: `lighting.wgsl` mirrors lighting-math's `shade_point`
+//!   (every hard case of the f32 path) and is concatenated in front of both `render.wgsl` (the
+//!   flat, Gouraud and Phong pipelines) and `shade.wgsl` (a compute pass used to check the WGSL
+//!   lighting against lighting-math's f64 reference, see [`Renderer::shade_points`]).
+//! - Lights are a storage buffer of [`LightRaw`] read in a loop: any number of lights (up to the
+//!   device's storage-binding size), no pipeline rebuilt when the count changes. Pipelines are
+//!   cached per (shading mode, culling, target format) and built once.
+//! - Vertices are pulled from storage buffers (one upload per mesh, kept while the mesh lives), so
+//!   flat triangles can be lit once from their three world-space corners: the face normal
+//!   `cross(p1 − p0, p2 − p0)` at the centroid, with the mean vertex colour; no provoking vertex is
+//!   involved (all three vertices compute the same colour).
+//! - Headless renders go to an `Rgba32Float` target and a `Depth32Float` depth buffer, both read
+//!   back (rows padded to [`wgpu::COPY_BYTES_PER_ROW_ALIGNMENT`]); the 8-bit image is encoded on
+//!   the CPU by `material::Encoding`, the encoder raster-cpu uses, and [`material::Rendered`]
+//!   carries the linear colour and the depth too.
+//! - Conventions are raster-cpu's (and the GPU's): pixel centres at half-integers, top-left fill
+//!   rule, depth 0..1 with a less test, counter-clockwise front faces, mirrored transforms swap
+//!   the winding.
+//! - Nothing panics on a frame: wgpu's errors go to an uncaptured-error handler and come back as
+//!   [`GpuError`], as does a lost device; limits are checked before they are hit.
+//!
+//! # Example
+//! ```
+//! use glam::Vec3;
+//! use lighting_math::Light;
+//! use material::{Draw, Frame, Material, Mesh, Output, ShadingMode};
+//! use std::sync::Arc;
+//!
+//! let mesh = Mesh {
+//!     positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)],
+//!     normals: vec![Vec3::Z; 3],
+//!     colors: None,
+//!     indices: vec![0, 1, 2],
+//! };
+//! let frame = Frame {
+//!     output: Output { width: 32, height: 32, ..Output::default() },
+//!     lights: vec![Light::directional(Vec3::NEG_Z, Vec3::ONE, 1.0)],
+//!     draws: vec![Draw {
+//!         mesh: Arc::new(mesh),
+//!         transform: glam::Mat4::IDENTITY,
+//!         material: Material::default(),
+//!         shading: ShadingMode::Phong,
+//!     }],
+//!     ..Frame::default()
+//! };
+//! match render_wgpu::Renderer::new() {
+//!     Ok(mut gpu) => {
+//!         let image = gpu.render(&frame).expect("render");
+//!         let centre = ((16 * 32 + 16) * 4) as usize;
+//!         assert!(image.rgba8[centre] > 200); // lit head-on: 0.8 diffuse
+//!         assert_eq!(image.rgba8[0], 0); // background
+//!     }
+//!     Err(e) => println!("no GPU here: {e}"),
+//! }
+//! ```
+
+mod compute;
+mod context;
+mod error;
+mod frame_data;
+mod layouts;
+mod meshes;
+pub mod raw;
+mod renderer;
+pub mod shaders;
+mod surface;
+mod targets;
+
+pub use compute::ShadeInput;
+pub use error::GpuError;
+pub use raw::{LightRaw, to_raw};
+pub use renderer::Renderer;
+pub use surface::{Presented, WindowSurface};
+pub use wgpu;

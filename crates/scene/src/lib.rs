@@ -1,1 +1,75 @@
-//! scene
+//! The world of kappa: hecs components, the systems that turn them into a frame, and loading
+//! from glTF 2.0 and scene files.
+//!
+//! - [`components`]: [`Transform`] (local TRS) with a [`Parent`] hierarchy, [`GlobalTransform`],
+//!   [`MeshHandle`] (a shared `Arc<Mesh>`), [`material::Material`], [`LightSource`] (a light in
+//!   local space), [`material::Camera`], [`Shading`] (per-object shading mode).
+//! - Systems, plain functions over a [`hecs::World`]: [`propagate_transforms`], then
+//!   [`gather_frame`], which gathers the lights in world space and the draws inside the view
+//!   frustum into a [`material::Frame`] for any backend, dropping lights whose range reaches no
+//!   visible draw, and reports what it gathered and skipped ([`GatherReport`]).
+//! - Loading: [`gltf`] (glTF 2.0, `.gltf` and `.glb`), [`scene_file`] (the scene-file format,
+//!   documented there), [`Scene`] (either, plus the settings of the frame).
+//!
+//! # Example
+//! ```
+//! use glam::Vec3;
+//! use lighting_math::{Attenuation, Light};
+//! use material::{Camera, Material, Mesh};
+//! use scene::{build_frame, set_parent, FrameSettings, LightSource, MeshHandle, Transform};
+//!
+//! let mut world = hecs::World::new();
+//! let triangle = MeshHandle::new(Mesh {
+//!     positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+//!     normals: vec![Vec3::Z; 3],
+//!     colors: None,
+//!     indices: vec![0, 1, 2],
+//! });
+//! let parent = world.spawn((Transform::from_translation(Vec3::new(1.0, 0.0, 0.0)),));
+//! let child = world.spawn((Transform::from_translation(Vec3::new(0.0, 1.0, 0.0)), triangle, Material::preset("jade").unwrap()));
+//! set_parent(&mut world, child, parent).unwrap();
+//! // A light in the child's local space, 2 units in front of it.
+//! let light = Light::point(Vec3::new(0.0, 0.0, 2.0), Vec3::ONE, 1.0).with_attenuation(Attenuation::Range { range: 10.0 });
+//! let lamp = world.spawn((LightSource(light), Transform::default()));
+//! set_parent(&mut world, lamp, child).unwrap();
+//! world.spawn((Camera { eye: Vec3::new(1.0, 1.0, 5.0), target: Vec3::new(1.0, 1.0, 0.0), ..Camera::default() },));
+//!
+//! let (frame, report) = build_frame(&mut world, &FrameSettings::default());
+//! assert_eq!(report.draws, 1);
+//! assert_eq!(frame.draws[0].transform.transform_point3(Vec3::ZERO), Vec3::new(1.0, 1.0, 0.0));
+//! assert_eq!(frame.lights[0].position(), Some(Vec3::new(1.0, 1.0, 2.0)));
+//!
+//! // Change a component and gather again: move the parent; everything below it follows.
+//! world.get::<&mut Transform>(parent).unwrap().translation = Vec3::new(50.0, 0.0, 0.0);
+//! let (frame, report) = build_frame(&mut world, &FrameSettings::default());
+//! assert_eq!((report.draws, report.culled_draws.len()), (0, 1)); // now outside the frustum
+//! assert!(frame.lights.is_empty()); // and the light's range reaches no visible draw
+//! ```
+
+pub use glam;
+pub use hecs;
+
+pub mod bounds;
+pub mod components;
+pub mod error;
+pub mod gather;
+pub mod gltf;
+pub mod propagate;
+pub mod report;
+pub mod scene;
+pub mod scene_file;
+pub mod spawn;
+
+pub use bounds::{Aabb, Frustum};
+pub use components::{
+    set_parent, ActiveCamera, GlobalTransform, HierarchyError, LightSource, MeshHandle, Name, Parent, Shading,
+    Transform,
+};
+pub use error::{ErrorKind, LoadError};
+pub use gather::{build_frame, gather_frame, light_to_world, FrameSettings};
+pub use gltf::{load_gltf, load_gltf_slice, GltfAsset, GltfReport};
+pub use propagate::{propagate_transforms, HierarchyReport};
+pub use report::{GatherReport, LightCounts, Skipped};
+pub use scene::{default_lights, frame_bounds, CameraSource, LoadReport, Scene};
+pub use scene_file::{parse_scene, SceneFile};
+pub use spawn::{spawn_asset, SpawnOptions};

@@ -1,0 +1,124 @@
+//! Fast 8-bit encoding, bit-identical to [`material::Encoding::encode`].
+//!
+//! sRGB encoding calls `powf` per channel, which would dominate a 1080p frame. Instead, the
+//! smallest linear value reaching each 8-bit code is found once (by bisection over the `f32`
+//! bit patterns of [0, 1], using `Encoding::encode` itself). The bit patterns of [0, 1] are then
+//! split into buckets by their top bits; a bucket spans less than 0.8 % of its values, narrower
+//! than the spacing of two sRGB codes, so it holds at most one threshold: a value's code is the
+//! bucket's first code, plus one past the bucket's threshold. Buckets that would hold more
+//! (none, with the standard transfer function) fall back to a binary search.
+
+use material::Encoding;
+use std::sync::OnceLock;
+
+/// Bits dropped from an `f32` bit pattern to get its bucket.
+const BUCKET_SHIFT: u32 = 16;
+/// Number of buckets covering the bit patterns of [0, 1].
+const BUCKETS: usize = (0x3f80_0000 >> BUCKET_SHIFT) + 1;
+
+/// The sRGB tables: per-code thresholds and per-bucket first code and split.
+struct Tables {
+    /// `thresholds[k]`: the smallest `f32` in [0, 1] that encodes to at least `k + 1`.
+    thresholds: [f32; 255],
+    /// The code of the bucket's first value.
+    base: Vec<u8>,
+    /// The bucket's threshold (`INFINITY`: none; NaN: more than one, search).
+    split: Vec<f32>,
+}
+
+fn tables() -> &'static Tables {
+    static T: OnceLock<Tables> = OnceLock::new();
+    T.get_or_init(|| {
+        let thresholds: [f32; 255] = core::array::from_fn(|k| {
+            let code = k as u8 + 1;
+            let (mut lo, mut hi) = (0u32, 1.0f32.to_bits());
+            while lo < hi {
+                let mid = lo + (hi - lo) / 2;
+                if Encoding::Srgb.encode(f32::from_bits(mid)) >= code { hi = mid } else { lo = mid + 1 }
+            }
+            f32::from_bits(lo)
+        });
+        let mut base = vec![0u8; BUCKETS];
+        let mut split = vec![f32::INFINITY; BUCKETS];
+        for b in 0..BUCKETS {
+            let first = f32::from_bits((b as u32) << BUCKET_SHIFT);
+            let last = f32::from_bits((((b as u32 + 1) << BUCKET_SHIFT) - 1).min(1.0f32.to_bits()));
+            let inside: Vec<f32> = thresholds.iter().copied().filter(|t| *t > first && *t <= last).collect();
+            base[b] = thresholds.partition_point(|t| *t <= first) as u8;
+            split[b] = match inside.as_slice() {
+                [] => f32::INFINITY,
+                [t] => *t,
+                _ => f32::NAN,
+            };
+        }
+        Tables { thresholds, base, split }
+    })
+}
+
+/// Encodes linear channel values as the frame asks.
+#[derive(Clone, Copy)]
+pub(crate) struct Encoder {
+    encoding: Encoding,
+    srgb: &'static Tables,
+}
+
+impl core::fmt::Debug for Encoder {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Encoder").field("encoding", &self.encoding).finish()
+    }
+}
+
+impl Encoder {
+    /// The encoder of `encoding`.
+    pub fn new(encoding: Encoding) -> Encoder {
+        Encoder { encoding, srgb: tables() }
+    }
+
+    /// One channel, exactly as `Encoding::encode` does it.
+    #[inline(always)]
+    pub fn channel(&self, linear: f32) -> u8 {
+        let c = if linear.is_nan() { 0.0 } else { linear.clamp(0.0, 1.0) };
+        match self.encoding {
+            Encoding::Linear => (c * 255.0 + 0.5) as u8,
+            Encoding::Srgb => {
+                // +0.0 normalises −0.0, whose sign bit would leave the table.
+                let b = ((c + 0.0).to_bits() >> BUCKET_SHIFT) as usize;
+                let (base, split) = (self.srgb.base[b], self.srgb.split[b]);
+                if split.is_nan() {
+                    self.srgb.thresholds.partition_point(|t| *t <= c) as u8
+                } else {
+                    base + (c >= split) as u8
+                }
+            }
+        }
+    }
+
+    /// A pixel: RGB plus alpha 255.
+    #[inline(always)]
+    pub fn pixel(&self, c: [f32; 3]) -> [u8; 4] {
+        [self.channel(c[0]), self.channel(c[1]), self.channel(c[2]), 255]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn matches_encoding_encode() {
+        for encoding in [Encoding::Srgb, Encoding::Linear] {
+            let e = Encoder::new(encoding);
+            // Every 997th bit pattern of [0, 1], the neighbours of every threshold, and specials.
+            let mut values: Vec<f32> = (0..=1.0f32.to_bits()).step_by(997).map(f32::from_bits).collect();
+            for t in &tables().thresholds {
+                let b = t.to_bits();
+                values.extend([f32::from_bits(b - 1), *t, f32::from_bits(b + 1)]);
+            }
+            values.extend([-1.0, -0.0, 1.5, f32::INFINITY, f32::NEG_INFINITY, f32::NAN, 1e-40]);
+            for v in values {
+                assert_eq!(e.channel(v), encoding.encode(v), "{encoding:?} {v:e}");
+            }
+            assert!(tables().split.iter().all(|s| !s.is_nan()), "a bucket holds two thresholds");
+        }
+    }
+}

@@ -1,0 +1,77 @@
+//! Accuracy: the f32/SIMD render against the f64 reference render of the same frame. At least
+//! 99.9 % of the pixels must have every channel within 1/255, in linear (clamped to [0, 1]) and
+//! in the encoded 8-bit image, for every shading mode, several light kinds and every SIMD level.
+
+mod common;
+
+use common::{light, scene};
+use glam::Vec3;
+use lighting_math::SimdLevel;
+use material::{Frame, Rendered, ShadingMode};
+use raster_cpu::{Renderer, render_reference, shapes};
+
+const MODES: [ShadingMode; 3] = [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong];
+
+/// Fraction of pixels whose channels are all within 1/255 (linear, clamped) and 1 (8-bit).
+fn agreement(a: &Rendered, b: &Rendered) -> (f64, f64) {
+    let n = a.linear.len();
+    let lin = a
+        .linear
+        .iter()
+        .zip(&b.linear)
+        .filter(|(x, y)| (0..3).all(|c| (x[c].clamp(0.0, 1.0) - y[c].clamp(0.0, 1.0)).abs() <= 1.0 / 255.0))
+        .count();
+    let enc = a.rgba8.chunks_exact(4).zip(b.rgba8.chunks_exact(4)).filter(|(x, y)| (0..4).all(|c| x[c].abs_diff(y[c]) <= 1)).count();
+    (lin as f64 / n as f64, enc as f64 / n as f64)
+}
+
+fn levels() -> Vec<SimdLevel> {
+    let best = SimdLevel::best_available();
+    [SimdLevel::Scalar, SimdLevel::Avx2, SimdLevel::Avx512].into_iter().filter(|l| l.lanes() <= best.lanes()).collect()
+}
+
+fn check(name: &str, frame: &Frame) {
+    let reference = render_reference(frame).unwrap();
+    assert_eq!(reference.depth, Renderer::new().render(frame).unwrap().depth, "{name}: rasterization differs");
+    for level in levels() {
+        let fast = Renderer::with_simd(level).render(frame).unwrap();
+        let (lin, enc) = agreement(&fast, &reference);
+        eprintln!("{name} {}: {:.4} % linear, {:.4} % 8-bit within 1/255", level.name(), lin * 100.0, enc * 100.0);
+        assert!(lin >= 0.999 && enc >= 0.999, "{name} on {}: {:.4} % (linear), {:.4} % (8-bit) within 1/255", level.name(), lin * 100.0, enc * 100.0);
+    }
+}
+
+#[test]
+fn every_mode_and_light_kind_matches_the_reference() {
+    for kind in ["point", "spot", "spot_classic", "directional", "ambient", "range", "mixed"] {
+        for mode in MODES {
+            check(&format!("{}-{kind}", mode.name()), &scene(320, 240, mode, light(kind)));
+        }
+    }
+}
+
+#[test]
+fn options_match_the_reference() {
+    for mode in MODES {
+        let mut f = scene(320, 240, mode, light("mixed"));
+        f.lighting.two_sided = true;
+        f.lighting.specular = lighting_math::Specular::Phong;
+        f.lighting.viewer = lighting_math::Viewer::Infinite;
+        f.lighting.global_ambient = Vec3::splat(0.05);
+        let mut sphere = shapes::uv_sphere(0.9, 32, 16);
+        sphere.colors = Some(sphere.positions.iter().map(|p| (*p + Vec3::ONE) * 0.5).collect());
+        f.draws[0].mesh = std::sync::Arc::new(sphere);
+        f.draws[1].transform *= glam::Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+        check(&format!("{}-options", mode.name()), &f);
+    }
+}
+
+/// The reference is a different computation: a fast path that shaded wrongly would show here.
+#[test]
+fn agreement_detects_a_different_image() {
+    let f = scene(64, 48, ShadingMode::Phong, light("point"));
+    let mut g = f.clone();
+    g.lights[0].diffuse *= 1.05;
+    let (lin, _) = agreement(&Renderer::new().render(&g).unwrap(), &render_reference(&f).unwrap());
+    assert!(lin < 0.999, "a 5 % brighter light went unnoticed ({lin})");
+}

@@ -1,0 +1,78 @@
+//! `Renderer::render` (headless, with read-back) per shading mode and light count.
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use glam::{Mat4, Vec3};
+use lighting_math::{Attenuation, Light};
+use material::{Camera, Draw, Frame, Material, Mesh, Output, ShadingMode};
+use std::sync::Arc;
+
+fn sphere(segments: u32, rings: u32) -> Mesh {
+    let mut m = Mesh::default();
+    for i in 0..=rings {
+        let theta = std::f32::consts::PI * i as f32 / rings as f32;
+        for j in 0..=segments {
+            let phi = std::f32::consts::TAU * j as f32 / segments as f32;
+            let n = Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin());
+            m.positions.push(n);
+            m.normals.push(n);
+        }
+    }
+    let row = segments + 1;
+    for i in 0..rings {
+        for j in 0..segments {
+            let (a, b, c, d) = (i * row + j, (i + 1) * row + j, (i + 1) * row + j + 1, i * row + j + 1);
+            m.indices.extend([a, b, d, d, b, c]);
+        }
+    }
+    m
+}
+
+fn frame(mesh: &Arc<Mesh>, mode: ShadingMode, lights: usize, width: u32, height: u32) -> Frame {
+    let lights = (0..lights)
+        .map(|i| {
+            let a = i as f32 * 2.399;
+            Light::point(Vec3::new(3.0 * a.cos(), 2.0, 3.0 * a.sin()), Vec3::ONE, 1.0 / lights as f32)
+                .with_attenuation(Attenuation::Range { range: 8.0 })
+        })
+        .collect();
+    let draws = (0..9)
+        .map(|k| Draw {
+            mesh: mesh.clone(),
+            transform: Mat4::from_translation(Vec3::new((k % 3) as f32 * 2.2 - 2.2, (k / 3) as f32 * 2.2 - 2.2, 0.0)),
+            material: Material::preset("brass").unwrap_or_default(),
+            shading: mode,
+        })
+        .collect();
+    Frame {
+        camera: Camera { eye: Vec3::new(0.0, 0.0, 9.0), ..Camera::default() },
+        output: Output { width, height, ..Output::default() },
+        lights,
+        draws,
+        ..Frame::default()
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    let mut gpu = match render_wgpu::Renderer::new() {
+        Ok(g) => g,
+        Err(e) => {
+            eprintln!("render-wgpu bench: SKIPPED, no GPU adapter: {e}");
+            return;
+        }
+    };
+    eprintln!("render-wgpu bench on {}", gpu.adapter_name());
+    let mesh = Arc::new(sphere(64, 32));
+    let mut group = c.benchmark_group("wgpu_render_1280x720");
+    group.sample_size(10);
+    for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+        for lights in [1usize, 8, 64] {
+            let f = frame(&mesh, mode, lights, 1280, 720);
+            let id = BenchmarkId::new(mode.name(), format!("{lights}_lights"));
+            group.bench_with_input(id, &f, |b, f| b.iter(|| gpu.render(f).expect("render")));
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,293 @@
+// The lighting equation of lighting-math (crates/lighting-math/src/equation.rs), mirrored in WGSL.
+//
+// Every rule of the f32 path is kept: robust normalisation (divide by the largest component
+// first), d = 0 → L = N, eye at the point → E = N, L = −E → s = 0, [N·L > 0] gating, σ = 0 → 1,
+// s^σ = exp(σ·ln(1 − u)) with u = |N − H|²/2 (Blinn) or |R − E|²/2 (Phong), attenuation
+// denominators clamped at 1e-30, classic and smooth cones with cosines prepared on the CPU in f64
+// (see `LightRaw::from_light`). Non-finite values are detected from their bits, so the result
+// does not depend on how a driver treats NaN and infinity.
+//
+// This file is concatenated in front of render.wgsl and shade.wgsl; it declares the light buffer
+// at @group(0) @binding(1).
+
+const KIND_AMBIENT: u32 = 0u;
+const KIND_DIRECTIONAL: u32 = 1u;
+const KIND_POINT: u32 = 2u;
+const KIND_SPOT: u32 = 3u;
+
+const ATT_NONE: u32 = 0u;
+const ATT_CLASSIC: u32 = 1u;
+const ATT_RANGE: u32 = 2u;
+
+const CONE_CLASSIC: u32 = 0u;
+const CONE_SMOOTH: u32 = 1u;
+
+const SPECULAR_PHONG: u32 = 0u;
+const SPECULAR_BLINN: u32 = 1u;
+const VIEWER_LOCAL: u32 = 0u;
+const VIEWER_INFINITE: u32 = 1u;
+
+const TERM_AMBIENT: u32 = 1u;
+const TERM_DIFFUSE: u32 = 2u;
+const TERM_SPECULAR: u32 = 4u;
+const TERM_EMISSIVE: u32 = 8u;
+
+// lighting_math::MIN_ATTENUATION_DENOMINATOR rounded to f32.
+const MIN_ATTENUATION_DENOMINATOR: f32 = 1e-30;
+// f32::MIN_POSITIVE: exp results below it are flushed to zero, as in lighting-math.
+const MIN_POSITIVE: f32 = 1.17549435e-38;
+
+// One light, prepared on the CPU: mirrors `render_wgpu::LightRaw` (96 bytes).
+struct LightRaw {
+    position: vec3<f32>,
+    kind: u32,
+    // Directional: the direction *to* the light (−direction). Spot: the cone axis.
+    direction: vec3<f32>,
+    attenuation: u32,
+    ambient: vec3<f32>,
+    cone: u32,
+    diffuse: vec3<f32>,
+    // Classic: k_c. Range: 1/range (computed in f64).
+    att_a: f32,
+    specular: vec3<f32>,
+    // Classic: k_l.
+    att_b: f32,
+    // Classic: k_q.
+    att_c: f32,
+    // Classic cone: cos cutoff. Smooth cone: cos outer.
+    cone_a: f32,
+    // Classic cone: exponent. Smooth cone: 1/max(cos inner − cos outer, 0.001).
+    cone_b: f32,
+    pad: f32,
+}
+
+// The options and eye of a frame: mirrors `render_wgpu::ShadingRaw` (64 bytes).
+struct Shading {
+    eye_position: vec3<f32>,
+    light_count: u32,
+    eye_backward: vec3<f32>,
+    specular_model: u32,
+    global_ambient: vec3<f32>,
+    viewer: u32,
+    two_sided: u32,
+    terms: u32,
+    pad0: u32,
+    pad1: u32,
+}
+
+// Material colours at a point (the diffuse already tinted by the vertex colour).
+struct SurfaceIn {
+    ambient: vec3<f32>,
+    diffuse: vec3<f32>,
+    specular: vec3<f32>,
+    emissive: vec3<f32>,
+    shininess: f32,
+}
+
+struct Terms {
+    ambient: vec3<f32>,
+    diffuse: vec3<f32>,
+    specular: vec3<f32>,
+    emissive: vec3<f32>,
+}
+
+struct Unit {
+    v: vec3<f32>,
+    len: f32,
+    ok: bool,
+}
+
+@group(0) @binding(1) var<storage, read> lights: array<LightRaw>;
+
+// Neither NaN nor ±∞, from the bits.
+fn is_finite_f(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
+}
+
+fn is_finite_v(v: vec3<f32>) -> bool {
+    return is_finite_f(v.x) && is_finite_f(v.y) && is_finite_f(v.z);
+}
+
+// V3::robust_normalize: divide by the largest component first; invalid (zero, NaN, ∞) → zero.
+fn robust_normalize(v: vec3<f32>) -> Unit {
+    let a = abs(v);
+    let m = max(max(a.x, a.y), a.z);
+    let ok = is_finite_v(v) && m > 0.0;
+    let safe_m = select(1.0, m, ok);
+    let s = select(vec3<f32>(0.0), v / safe_m, ok);
+    let l = sqrt(dot(s, s));
+    let inv = 1.0 / select(1.0, l, ok);
+    return Unit(select(vec3<f32>(0.0), s * inv, ok), select(0.0, m * l, ok), ok);
+}
+
+// glam's normalize_or_zero: v / |v| when 1/|v| is finite and positive, else zero.
+fn normalize_or_zero(v: vec3<f32>) -> vec3<f32> {
+    let len = sqrt(dot(v, v));
+    let ok = is_finite_v(v) && is_finite_f(len) && len > 0.0;
+    let rcp = 1.0 / select(1.0, len, ok);
+    return select(vec3<f32>(0.0), v * rcp, ok);
+}
+
+// e^x (Cephes expf, as lighting-math's SIMD lanes); results below f32::MIN_POSITIVE are 0.
+fn exp_f(x: f32) -> f32 {
+    let below = !(x >= -87.33655);
+    let xc = clamp(select(x, 0.0, below), -87.33655, 88.37626);
+    let t = xc * 1.44269504;
+    let k = i32(t + select(-0.5, 0.5, t >= 0.0));
+    let kf = f32(k);
+    let r = xc - kf * 0.6933594 - kf * -2.1219444e-4;
+    let r2 = r * r;
+    var p = 1.9875691e-4;
+    p = p * r + 1.3982e-3;
+    p = p * r + 8.333452e-3;
+    p = p * r + 4.1665796e-2;
+    p = p * r + 1.6666665e-1;
+    p = p * r + 5.0000001e-1;
+    let e = p * r2 + r + 1.0;
+    let scale = bitcast<f32>(u32(clamp(k + 127, 1, 254)) << 23u);
+    let v = e * scale;
+    return select(v, 0.0, below || v < MIN_POSITIVE);
+}
+
+// ln(w) for a positive normal w (Cephes logf, as lighting-math's SIMD lanes).
+fn ln_f(w: f32) -> f32 {
+    let bits = bitcast<u32>(w);
+    var e = i32((bits >> 23u) & 0xffu) - 126;
+    var m = bitcast<f32>((bits & 0x007fffffu) | 0x3f000000u);
+    if m < 0.70710678 {
+        e = e - 1;
+        m = m + m;
+    }
+    m = m - 1.0;
+    let z = m * m;
+    var y = 7.0376836e-2;
+    y = y * m - 1.151461e-1;
+    y = y * m + 1.1676999e-1;
+    y = y * m - 1.2420141e-1;
+    y = y * m + 1.4249323e-1;
+    y = y * m - 1.6668058e-1;
+    y = y * m + 2.0000714e-1;
+    y = y * m - 2.4999994e-1;
+    y = y * m + 3.3333331e-1;
+    y = y * m * z;
+    let ef = f32(e);
+    y = y + ef * -2.1219444e-4;
+    y = y - z * 0.5;
+    return m + y + ef * 0.6933594;
+}
+
+// ln(1 + x) for x in (−1, ∞), accurate for small x. WGSL has no ln_1p: near 0 (1 + x in
+// [√½, √2)) it is 2·atanh(z) with z = x/(2 + x) summed as a series, which uses x itself and so
+// needs no cancellation trick a shader compiler could reassociate away; elsewhere ln(1 + x).
+fn ln_1p(x: f32) -> f32 {
+    let w = 1.0 + x;
+    if w >= 0.70710678 && w < 1.41421356 {
+        let z = x / (2.0 + x);
+        let z2 = z * z;
+        var p = 1.0 / 13.0;
+        p = p * z2 + 1.0 / 11.0;
+        p = p * z2 + 1.0 / 9.0;
+        p = p * z2 + 1.0 / 7.0;
+        p = p * z2 + 1.0 / 5.0;
+        p = p * z2 + 1.0 / 3.0;
+        let zz = z + z;
+        return zz + zz * z2 * p;
+    }
+    return ln_f(w);
+}
+
+// x^σ for x = 1 − u (u given without cancellation); 0⁰ = 1. Never forms ln 0.
+fn pow_one_minus(u_in: f32, sigma: f32) -> f32 {
+    let u = clamp(select(0.0, u_in, u_in > 0.0), 0.0, 1.0);
+    let below = u < 1.0;
+    let p = exp_f(sigma * ln_1p(-select(0.0, u, below)));
+    return select(select(0.0, p, below), 1.0, sigma == 0.0);
+}
+
+fn attenuate(light: LightRaw, d: f32) -> f32 {
+    switch light.attenuation {
+        case ATT_CLASSIC: {
+            let den = light.att_a + light.att_b * d + light.att_c * d * d;
+            return 1.0 / max(den, MIN_ATTENUATION_DENOMINATOR);
+        }
+        case ATT_RANGE: {
+            let q = d * light.att_a;
+            let q2 = q * q;
+            let window = clamp(1.0 - q2 * q2, 0.0, 1.0);
+            return window / max(d * d, MIN_ATTENUATION_DENOMINATOR);
+        }
+        default: {
+            return 1.0;
+        }
+    }
+}
+
+fn cone(light: LightRaw, l: vec3<f32>) -> f32 {
+    if light.kind != KIND_SPOT {
+        return 1.0;
+    }
+    let cos_theta = -dot(l, light.direction);
+    if light.cone == CONE_SMOOTH {
+        let t = clamp((cos_theta - light.cone_a) * light.cone_b, 0.0, 1.0);
+        return t * t;
+    }
+    // 1 − cos θ = |(−L) − axis|²/2, exact near the axis.
+    let w = -l - light.direction;
+    let u = dot(w, w) * 0.5;
+    let inside = cos_theta >= light.cone_a && cos_theta >= 0.0;
+    return select(0.0, pow_one_minus(u, light.cone_b), inside);
+}
+
+// lighting_math::equation::shade_point for one point, every light of the buffer.
+fn shade(sh: Shading, position: vec3<f32>, normal: vec3<f32>, back_facing: bool, s: SurfaceIn) -> Terms {
+    let nn = robust_normalize(normal);
+    let n = select(nn.v, -nn.v, sh.two_sided != 0u && back_facing);
+    var e = sh.eye_backward;
+    if sh.viewer == VIEWER_LOCAL {
+        let eu = robust_normalize(sh.eye_position - position);
+        e = select(n, eu.v, eu.ok);
+    }
+    var ambient = sh.global_ambient * s.ambient;
+    var diffuse = vec3<f32>(0.0);
+    var specular = vec3<f32>(0.0);
+    let count = min(sh.light_count, arrayLength(&lights));
+    for (var i = 0u; i < count; i = i + 1u) {
+        let light = lights[i];
+        if light.kind == KIND_AMBIENT {
+            ambient = ambient + light.ambient * s.ambient;
+            continue;
+        }
+        var l = light.direction;
+        var weight = 1.0;
+        if light.kind != KIND_DIRECTIONAL {
+            let lu = robust_normalize(light.position - position);
+            l = select(n, lu.v, lu.ok);
+            weight = attenuate(light, lu.len) * cone(light, l);
+        }
+        ambient = ambient + light.ambient * s.ambient * weight;
+        let ndl = dot(n, l);
+        let lit = ndl > 0.0 && nn.ok;
+        let lambert = select(0.0, ndl, lit);
+        diffuse = diffuse + light.diffuse * s.diffuse * (weight * lambert);
+        var u = 1.0;
+        if sh.specular_model == SPECULAR_BLINN {
+            let hu = robust_normalize(l + e);
+            let nh = n - hu.v;
+            u = select(1.0, dot(nh, nh) * 0.5, hu.ok);
+        } else {
+            let r = n * (ndl + ndl) - l;
+            let re = r - e;
+            u = dot(re, re) * 0.5;
+        }
+        let sp = select(0.0, pow_one_minus(u, s.shininess), lit);
+        specular = specular + light.specular * s.specular * (weight * sp);
+    }
+    return Terms(ambient, diffuse, specular, s.emissive);
+}
+
+// Terms::sum_of: the terms the frame asks for, in the CPU's order.
+fn sum_terms(t: Terms, wanted: u32) -> vec3<f32> {
+    let z = vec3<f32>(0.0);
+    return select(z, t.ambient, (wanted & TERM_AMBIENT) != 0u) + select(z, t.diffuse, (wanted & TERM_DIFFUSE) != 0u)
+        + select(z, t.specular, (wanted & TERM_SPECULAR) != 0u) + select(z, t.emissive, (wanted & TERM_EMISSIVE) != 0u);
+}

@@ -1,0 +1,175 @@
+// The render pipelines: vertex pulling from storage buffers, three shading modes.
+// lighting.wgsl is concatenated in front of this file.
+//
+// Conventions (the same as raster-cpu): world positions are `model · p`, normals
+// `normalize_or_zero(normal_matrix · n)`; clip positions `(view_proj · model) · p`, computed on
+// the CPU as one matrix. Mirrored draws swap the second and third corner of every triangle, so
+// they keep their front faces. Flat triangles are lit once, with the face normal
+// cross(p1 − p0, p2 − p0) of their world-space corners (in the mesh's winding, negated for
+// mirrored draws) at the centroid (p0 + p1 + p2)/3, with the mean vertex colour; all three
+// vertices compute that same colour and it is interpolated `flat` (no provoking vertex matters).
+
+const OUT_RAW: u32 = 0u;
+const OUT_CLAMP: u32 = 1u;
+const OUT_SRGB: u32 = 2u;
+const OUT_CLAMP_DECODE: u32 = 3u;
+
+// Mirrors `render_wgpu::FrameRaw`.
+struct FrameU {
+    shading: Shading,
+    output_mode: u32,
+    pad0: u32,
+    pad1: u32,
+    pad2: u32,
+}
+
+// Mirrors `render_wgpu::DrawRaw`.
+struct DrawU {
+    model_to_clip: mat4x4<f32>,
+    model: mat4x4<f32>,
+    normal0: vec4<f32>,
+    normal1: vec4<f32>,
+    normal2: vec4<f32>,
+    ambient: vec3<f32>,
+    shininess: f32,
+    diffuse: vec3<f32>,
+    mirrored: u32,
+    specular: vec3<f32>,
+    pad0: u32,
+    emissive: vec3<f32>,
+    pad1: u32,
+}
+
+@group(0) @binding(0) var<uniform> frame: FrameU;
+@group(1) @binding(0) var<uniform> draw: DrawU;
+// Nine floats per vertex: position, normal, colour (1, 1, 1 without vertex colours).
+@group(2) @binding(0) var<storage, read> vertices: array<f32>;
+@group(2) @binding(1) var<storage, read> indices: array<u32>;
+
+struct Corner {
+    clip: vec4<f32>,
+    world: vec3<f32>,
+    normal: vec3<f32>,
+    tint: vec3<f32>,
+}
+
+// The mesh index of corner `c` (0..3) of triangle `tri`, with the winding swapped when mirrored.
+fn corner_index(tri: u32, c: u32) -> u32 {
+    let k = select(c, (3u - c) % 3u, draw.mirrored != 0u);
+    return indices[tri * 3u + k];
+}
+
+fn fetch(i: u32) -> Corner {
+    let b = i * 9u;
+    let p = vec3<f32>(vertices[b], vertices[b + 1u], vertices[b + 2u]);
+    let n = vec3<f32>(vertices[b + 3u], vertices[b + 4u], vertices[b + 5u]);
+    let t = vec3<f32>(vertices[b + 6u], vertices[b + 7u], vertices[b + 8u]);
+    let nm = mat3x3<f32>(draw.normal0.xyz, draw.normal1.xyz, draw.normal2.xyz);
+    let world = (draw.model * vec4<f32>(p, 1.0)).xyz;
+    return Corner(draw.model_to_clip * vec4<f32>(p, 1.0), world, normalize_or_zero(nm * n), t);
+}
+
+fn surface(tint: vec3<f32>) -> SurfaceIn {
+    return SurfaceIn(draw.ambient, draw.diffuse * tint, draw.specular, draw.emissive, draw.shininess);
+}
+
+fn lit(world: vec3<f32>, normal: vec3<f32>, back_facing: bool, tint: vec3<f32>) -> vec3<f32> {
+    return sum_terms(shade(frame.shading, world, normal, back_facing, surface(tint)), frame.shading.terms);
+}
+
+fn srgb(c: f32) -> f32 {
+    return select(1.055 * pow(c, 1.0 / 2.4) - 0.055, 12.92 * c, c <= 0.0031308);
+}
+
+fn srgb_to_linear(c: f32) -> f32 {
+    return select(pow((c + 0.055) / 1.055, 2.4), c / 12.92, c <= 0.04045);
+}
+
+// The colour written to the target: raw linear (float read-back target, encoded on the CPU),
+// clamped (a linear target, or an sRGB target that encodes itself), or encoded here.
+fn output(c_in: vec3<f32>) -> vec4<f32> {
+    if frame.output_mode == OUT_RAW {
+        return vec4<f32>(c_in, 1.0);
+    }
+    var c = vec3<f32>(0.0);
+    for (var i = 0; i < 3; i = i + 1) {
+        c[i] = select(0.0, clamp(c_in[i], 0.0, 1.0), is_finite_f(c_in[i]) || c_in[i] > 0.0);
+        if frame.output_mode == OUT_SRGB {
+            c[i] = srgb(c[i]);
+        } else if frame.output_mode == OUT_CLAMP_DECODE {
+            c[i] = srgb_to_linear(c[i]);
+        }
+    }
+    return vec4<f32>(c, 1.0);
+}
+
+struct FlatOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) @interpolate(flat) front: vec3<f32>,
+    @location(1) @interpolate(flat) back: vec3<f32>,
+}
+
+@vertex
+fn vs_flat(@builtin(vertex_index) vi: u32) -> FlatOut {
+    let tri = vi / 3u;
+    // The face in the mesh's own winding; its normal is flipped for mirrored draws.
+    let a = fetch(indices[tri * 3u]);
+    let b = fetch(indices[tri * 3u + 1u]);
+    let c = fetch(indices[tri * 3u + 2u]);
+    let cross_n = cross(b.world - a.world, c.world - a.world);
+    let normal = select(cross_n, -cross_n, draw.mirrored != 0u);
+    let centroid = (a.world + b.world + c.world) / 3.0;
+    let tint = (a.tint + b.tint + c.tint) / 3.0;
+    let front = lit(centroid, normal, false, tint);
+    var back = front;
+    if frame.shading.two_sided != 0u {
+        back = lit(centroid, normal, true, tint);
+    }
+    let mine = fetch(corner_index(tri, vi % 3u));
+    return FlatOut(mine.clip, front, back);
+}
+
+@fragment
+fn fs_flat(v: FlatOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+    return output(select(v.back, v.front, front_facing));
+}
+
+struct GouraudOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) front: vec3<f32>,
+    @location(1) back: vec3<f32>,
+}
+
+@vertex
+fn vs_gouraud(@builtin(vertex_index) vi: u32) -> GouraudOut {
+    let v = fetch(corner_index(vi / 3u, vi % 3u));
+    let front = lit(v.world, v.normal, false, v.tint);
+    var back = front;
+    if frame.shading.two_sided != 0u {
+        back = lit(v.world, v.normal, true, v.tint);
+    }
+    return GouraudOut(v.clip, front, back);
+}
+
+@fragment
+fn fs_gouraud(v: GouraudOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+    return output(select(v.back, v.front, front_facing));
+}
+
+struct PhongOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) tint: vec3<f32>,
+}
+
+@vertex
+fn vs_phong(@builtin(vertex_index) vi: u32) -> PhongOut {
+    let v = fetch(corner_index(vi / 3u, vi % 3u));
+    return PhongOut(v.clip, v.world, v.normal, v.tint);
+}
+
+@fragment
+fn fs_phong(v: PhongOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
+    return output(lit(v.world, v.normal, !front_facing, v.tint));
+}

@@ -1,0 +1,149 @@
+//! Bind group layouts and the render pipeline cache.
+
+use crate::raw::{DrawRaw, FrameRaw};
+use material::ShadingMode;
+use std::collections::HashMap;
+use std::num::NonZeroU64;
+
+fn entry(binding: u32, visibility: wgpu::ShaderStages, ty: wgpu::BufferBindingType, dynamic: bool, min: u64) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: dynamic, min_binding_size: NonZeroU64::new(min) },
+        count: None,
+    }
+}
+
+const READ_ONLY: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { read_only: true };
+
+/// The bind group layouts of the render pipelines.
+#[derive(Debug)]
+pub(crate) struct Layouts {
+    /// Group 0: the frame uniform and the lights.
+    pub frame: wgpu::BindGroupLayout,
+    /// Group 1: the per-draw uniform (dynamic offset).
+    pub draw: wgpu::BindGroupLayout,
+    /// Group 2: a mesh's vertices and indices.
+    pub mesh: wgpu::BindGroupLayout,
+    pub pipeline: wgpu::PipelineLayout,
+}
+
+impl Layouts {
+    pub fn new(device: &wgpu::Device) -> Layouts {
+        let vf = wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT;
+        let frame = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("kappa frame"),
+            entries: &[
+                entry(0, vf, wgpu::BufferBindingType::Uniform, false, size_of::<FrameRaw>() as u64),
+                entry(1, vf, READ_ONLY, false, 0),
+            ],
+        });
+        let draw = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("kappa draw"),
+            entries: &[entry(0, vf, wgpu::BufferBindingType::Uniform, true, size_of::<DrawRaw>() as u64)],
+        });
+        let v = wgpu::ShaderStages::VERTEX;
+        let mesh = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("kappa mesh"),
+            entries: &[entry(0, v, READ_ONLY, false, 0), entry(1, v, READ_ONLY, false, 0)],
+        });
+        let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("kappa render"),
+            bind_group_layouts: &[Some(&frame), Some(&draw), Some(&mesh)],
+            immediate_size: 0,
+        });
+        Layouts { frame, draw, mesh, pipeline }
+    }
+}
+
+/// What distinguishes one render pipeline from another.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) struct PipelineKey {
+    pub mode: ShadingMode,
+    pub cull: bool,
+    pub format: wgpu::TextureFormat,
+}
+
+/// The render pipelines, each built once on first use.
+#[derive(Debug)]
+pub(crate) struct Pipelines {
+    module: wgpu::ShaderModule,
+    cache: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    built: usize,
+}
+
+/// The depth buffer's format.
+pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+impl Pipelines {
+    pub fn new(device: &wgpu::Device) -> Pipelines {
+        let module = crate::shaders::module(device, "kappa render", crate::shaders::render_source());
+        Pipelines { module, cache: HashMap::new(), built: 0 }
+    }
+
+    /// How many pipelines were built so far.
+    pub fn built(&self) -> usize {
+        self.built
+    }
+
+    /// Builds the pipeline of `key` unless it exists.
+    pub fn ensure(&mut self, device: &wgpu::Device, layouts: &Layouts, key: PipelineKey) {
+        if self.cache.contains_key(&key) {
+            return;
+        }
+        let pipeline = build(device, layouts, &self.module, key);
+        self.cache.insert(key, pipeline);
+        self.built += 1;
+    }
+
+    pub fn get(&self, key: &PipelineKey) -> Option<&wgpu::RenderPipeline> {
+        self.cache.get(key)
+    }
+}
+
+fn build(device: &wgpu::Device, layouts: &Layouts, module: &wgpu::ShaderModule, key: PipelineKey) -> wgpu::RenderPipeline {
+    let (vs, fs) = match key.mode {
+        ShadingMode::Flat => ("vs_flat", "fs_flat"),
+        ShadingMode::Gouraud => ("vs_gouraud", "fs_gouraud"),
+        ShadingMode::Phong => ("vs_phong", "fs_phong"),
+    };
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(vs),
+        layout: Some(&layouts.pipeline),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some(vs),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleList,
+            strip_index_format: None,
+            front_face: wgpu::FrontFace::Ccw,
+            cull_mode: key.cull.then_some(wgpu::Face::Back),
+            unclipped_depth: false,
+            polygon_mode: wgpu::PolygonMode::Fill,
+            conservative: false,
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        }),
+        multisample: wgpu::MultisampleState::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some(fs),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: key.format,
+                blend: None,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}

@@ -1,0 +1,337 @@
+//! The `#[repr(C)]` layouts shared with the WGSL shaders (mirrored there field by field).
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Vec3};
+use lighting_math::{Attenuation, Cone, Eye, Light, LightKind, LightingOptions, Specular, Surface, TermSet, Viewer};
+use material::Draw;
+
+/// One light as the shaders read it from the light storage buffer (`LightRaw` in lighting.wgsl).
+///
+/// The cosines of the cone and the inverse range are prepared here in `f64` and rounded to
+/// `f32`, exactly as lighting-math prepares them for its `f32` path (cos 90° is exactly 0; the
+/// smooth cone's `inv_span` is `1/max(cos inner − cos outer, 0.001)`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct LightRaw {
+    /// Point and spot lights: the position.
+    pub position: [f32; 3],
+    /// 0 ambient, 1 directional, 2 point, 3 spot.
+    pub kind: u32,
+    /// Directional: the direction to the light (−direction); spot: the cone's axis.
+    pub direction: [f32; 3],
+    /// 0 none, 1 classic, 2 range.
+    pub attenuation: u32,
+    /// l_a.
+    pub ambient: [f32; 3],
+    /// 0 classic, 1 smooth.
+    pub cone: u32,
+    /// l_d.
+    pub diffuse: [f32; 3],
+    /// Classic attenuation: k_c; range: 1/range.
+    pub att_a: f32,
+    /// l_s.
+    pub specular: [f32; 3],
+    /// Classic attenuation: k_l.
+    pub att_b: f32,
+    /// Classic attenuation: k_q.
+    pub att_c: f32,
+    /// Classic cone: cos cutoff; smooth cone: cos outer.
+    pub cone_a: f32,
+    /// Classic cone: the exponent; smooth cone: 1/max(cos inner − cos outer, 0.001).
+    pub cone_b: f32,
+    /// Padding to 16 bytes.
+    pub pad: f32,
+}
+
+/// The size of one [`LightRaw`] in the light buffer, in bytes.
+pub const LIGHT_RAW_SIZE: u64 = std::mem::size_of::<LightRaw>() as u64;
+
+/// cos of an angle in degrees, in f64, with cos 90° exactly 0 (as lighting-math prepares it).
+fn cos_deg(deg: f32) -> f64 {
+    if deg == 90.0 { 0.0 } else { (deg as f64).to_radians().cos() }
+}
+
+impl LightRaw {
+    /// The shader layout of `light`.
+    pub fn from_light(light: &Light) -> LightRaw {
+        let mut raw = LightRaw {
+            ambient: light.ambient.to_array(),
+            diffuse: light.diffuse.to_array(),
+            specular: light.specular.to_array(),
+            ..LightRaw::default()
+        };
+        match light.kind {
+            LightKind::Ambient => raw.kind = 0,
+            LightKind::Directional { direction } => {
+                raw.kind = 1;
+                raw.direction = (-direction).to_array();
+            }
+            LightKind::Point { position, attenuation } => {
+                raw.kind = 2;
+                raw.position = position.to_array();
+                raw.set_attenuation(attenuation);
+            }
+            LightKind::Spot { position, direction, attenuation, cone } => {
+                raw.kind = 3;
+                raw.position = position.to_array();
+                raw.direction = direction.to_array();
+                raw.set_attenuation(attenuation);
+                raw.set_cone(cone);
+            }
+        }
+        raw
+    }
+
+    fn set_attenuation(&mut self, a: Attenuation) {
+        match a {
+            Attenuation::None => self.attenuation = 0,
+            Attenuation::Classic { constant, linear, quadratic } => {
+                self.attenuation = 1;
+                (self.att_a, self.att_b, self.att_c) = (constant, linear, quadratic);
+            }
+            Attenuation::Range { range } => {
+                self.attenuation = 2;
+                self.att_a = (1.0 / range as f64) as f32;
+            }
+        }
+    }
+
+    fn set_cone(&mut self, c: Cone) {
+        match c {
+            Cone::Classic { cutoff_deg, exponent } => {
+                self.cone = 0;
+                self.cone_a = cos_deg(cutoff_deg) as f32;
+                self.cone_b = exponent;
+            }
+            Cone::Smooth { inner_deg, outer_deg } => {
+                let (ci, co) = (cos_deg(inner_deg), cos_deg(outer_deg));
+                self.cone = 1;
+                self.cone_a = co as f32;
+                self.cone_b = (1.0 / (ci - co).max(0.001)) as f32;
+            }
+        }
+    }
+}
+
+/// Converts lights to their shader layout.
+pub fn to_raw(lights: &[Light]) -> Vec<LightRaw> {
+    lights.iter().map(LightRaw::from_light).collect()
+}
+
+/// The options and eye of a frame (`Shading` in lighting.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct ShadingRaw {
+    /// The eye position.
+    pub eye_position: [f32; 3],
+    /// How many lights the light buffer holds.
+    pub light_count: u32,
+    /// The camera's backward axis.
+    pub eye_backward: [f32; 3],
+    /// 0 Phong, 1 Blinn.
+    pub specular_model: u32,
+    /// The global ambient colour.
+    pub global_ambient: [f32; 3],
+    /// 0 local, 1 infinite.
+    pub viewer: u32,
+    /// 1 for two-sided lighting.
+    pub two_sided: u32,
+    /// Bit set of the summed terms: 1 ambient, 2 diffuse, 4 specular, 8 emissive.
+    pub terms: u32,
+    /// Padding.
+    pub pad: [u32; 2],
+}
+
+fn term_bits(t: TermSet) -> u32 {
+    u32::from(t.ambient) | u32::from(t.diffuse) << 1 | u32::from(t.specular) << 2 | u32::from(t.emissive) << 3
+}
+
+impl ShadingRaw {
+    /// The shader layout of `options` seen from `eye`, with `light_count` lights.
+    pub fn new(options: &LightingOptions, eye: &Eye, light_count: u32) -> ShadingRaw {
+        ShadingRaw {
+            eye_position: eye.position.to_array(),
+            light_count,
+            eye_backward: eye.backward.to_array(),
+            specular_model: match options.specular {
+                Specular::Phong => 0,
+                Specular::Blinn => 1,
+            },
+            global_ambient: options.global_ambient.to_array(),
+            viewer: match options.viewer {
+                Viewer::Local => 0,
+                Viewer::Infinite => 1,
+            },
+            two_sided: u32::from(options.two_sided),
+            terms: term_bits(options.terms),
+            pad: [0; 2],
+        }
+    }
+}
+
+/// How the fragment shader writes its colour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum OutputMode {
+    /// The linear colour as is (the float read-back target; encoded on the CPU).
+    Raw = 0,
+    /// Clamped to [0, 1]: a linear target, or an sRGB target that encodes by itself.
+    Clamp = 1,
+    /// Clamped and sRGB-encoded in the shader (a unorm target with sRGB output).
+    Srgb = 2,
+    /// Clamped and sRGB-decoded, so that an sRGB target stores the clamped linear value.
+    ClampDecode = 3,
+}
+
+/// The frame uniform of the render shader (`FrameU` in render.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct FrameRaw {
+    /// Options and eye.
+    pub shading: ShadingRaw,
+    /// An [`OutputMode`].
+    pub output_mode: u32,
+    /// Padding.
+    pub pad: [u32; 3],
+}
+
+/// The per-draw uniform of the render shader (`DrawU` in render.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct DrawRaw {
+    /// `view_projection · transform`, computed on the CPU as raster-cpu does.
+    pub model_to_clip: [[f32; 4]; 4],
+    /// Model to world.
+    pub model: [[f32; 4]; 4],
+    /// The normal matrix, one column per row (w unused).
+    pub normal: [[f32; 4]; 3],
+    /// m_a.
+    pub ambient: [f32; 3],
+    /// σ.
+    pub shininess: f32,
+    /// m_d.
+    pub diffuse: [f32; 3],
+    /// 1 when the transform mirrors.
+    pub mirrored: u32,
+    /// m_s.
+    pub specular: [f32; 3],
+    /// Padding.
+    pub pad0: u32,
+    /// m_e.
+    pub emissive: [f32; 3],
+    /// Padding.
+    pub pad1: u32,
+}
+
+impl DrawRaw {
+    /// The uniform of `draw` seen through `view_proj`.
+    pub fn new(draw: &Draw, view_proj: Mat4) -> DrawRaw {
+        let s: &Surface = draw.material.surface();
+        let nm = draw.normal_matrix();
+        let col = |v: Vec3| [v.x, v.y, v.z, 0.0];
+        DrawRaw {
+            model_to_clip: (view_proj * draw.transform).to_cols_array_2d(),
+            model: draw.transform.to_cols_array_2d(),
+            normal: [col(nm.x_axis), col(nm.y_axis), col(nm.z_axis)],
+            ambient: s.ambient.to_array(),
+            shininess: s.shininess,
+            diffuse: s.diffuse.to_array(),
+            mirrored: u32::from(draw.mirrored()),
+            specular: s.specular.to_array(),
+            pad0: 0,
+            emissive: s.emissive.to_array(),
+            pad1: 0,
+        }
+    }
+}
+
+/// One point of the compute pass (`PointRaw` in shade.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct PointRaw {
+    /// Position.
+    pub position: [f32; 3],
+    /// 1 when back-facing.
+    pub back_facing: u32,
+    /// Normal (any length).
+    pub normal: [f32; 3],
+    /// σ.
+    pub shininess: f32,
+    /// m_a.
+    pub ambient: [f32; 3],
+    /// Padding.
+    pub pad0: f32,
+    /// m_d.
+    pub diffuse: [f32; 3],
+    /// Padding.
+    pub pad1: f32,
+    /// m_s.
+    pub specular: [f32; 3],
+    /// Padding.
+    pub pad2: f32,
+    /// m_e.
+    pub emissive: [f32; 3],
+    /// Padding.
+    pub pad3: f32,
+}
+
+/// The compute pass's uniform (`ComputeU` in shade.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct ComputeRaw {
+    /// Options and eye.
+    pub shading: ShadingRaw,
+    /// Number of points.
+    pub count: u32,
+    /// Padding.
+    pub pad: [u32; 3],
+}
+
+/// The compute pass's result per point (`TermsRaw` in shade.wgsl).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct TermsRaw {
+    /// Ambient (w unused).
+    pub ambient: [f32; 4],
+    /// Diffuse.
+    pub diffuse: [f32; 4],
+    /// Specular.
+    pub specular: [f32; 4],
+    /// Emissive.
+    pub emissive: [f32; 4],
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_match_the_wgsl_layouts() {
+        assert_eq!(std::mem::size_of::<LightRaw>(), 96);
+        assert_eq!(std::mem::size_of::<ShadingRaw>(), 64);
+        assert_eq!(std::mem::size_of::<FrameRaw>(), 80);
+        assert_eq!(std::mem::size_of::<DrawRaw>(), 240);
+        assert_eq!(std::mem::size_of::<PointRaw>(), 96);
+        assert_eq!(std::mem::size_of::<TermsRaw>(), 64);
+    }
+
+    #[test]
+    fn cones_are_prepared_in_f64() {
+        let spot = Light::spot(Vec3::ZERO, Vec3::NEG_Y, Vec3::ONE, 1.0);
+        let r = LightRaw::from_light(&spot.with_cone(Cone::Classic { cutoff_deg: 90.0, exponent: 2.0 }));
+        assert_eq!((r.kind, r.cone, r.cone_a, r.cone_b), (3, 0, 0.0, 2.0));
+        let r = LightRaw::from_light(&spot.with_cone(Cone::Smooth { inner_deg: 30.0, outer_deg: 30.0 }));
+        assert_eq!(r.cone_b, 1000.0);
+        assert_eq!(r.cone_a, (30f64.to_radians().cos()) as f32);
+        let r = LightRaw::from_light(&Light::point(Vec3::ONE, Vec3::ONE, 1.0).with_attenuation(Attenuation::Range { range: 3.0 }));
+        assert_eq!((r.attenuation, r.att_a), (2, (1.0f64 / 3.0) as f32));
+        let d = LightRaw::from_light(&Light::directional(Vec3::NEG_Y, Vec3::ONE, 1.0));
+        assert_eq!((d.kind, d.direction), (1, [0.0, 1.0, 0.0]));
+    }
+
+    #[test]
+    fn term_bits_follow_the_set() {
+        assert_eq!(term_bits(TermSet::ALL), 15);
+        assert_eq!(term_bits(TermSet::SPECULAR), 4);
+        assert_eq!(term_bits(TermSet::EMISSIVE), 8);
+    }
+}

@@ -1,0 +1,280 @@
+//! The renderer: headless renders with read-back, and renders into a caller's texture view.
+
+use crate::GpuError;
+use crate::compute::ShadePass;
+use crate::context::{Gpu, instance};
+use crate::frame_data::{DrawCall, FrameData};
+use crate::layouts::{Layouts, Pipelines};
+use crate::meshes::MeshCache;
+use crate::raw::OutputMode;
+use crate::targets::{Depth, LINEAR_FORMAT, Offscreen};
+use glam::Vec3;
+use material::frame::linear_to_srgb;
+use material::{Encoding, Frame, Rendered};
+
+/// The wgpu renderer: one device, its pipelines (built once per variant), and the buffers and
+/// targets reused from frame to frame.
+#[derive(Debug)]
+pub struct Renderer {
+    pub(crate) gpu: Gpu,
+    pub(crate) layouts: Layouts,
+    pipelines: Pipelines,
+    meshes: MeshCache,
+    pub(crate) data: FrameData,
+    offscreen: Option<Offscreen>,
+    view_depth: Option<Depth>,
+    pub(crate) shade_pass: Option<ShadePass>,
+}
+
+impl Renderer {
+    /// A headless renderer on the best adapter found (Vulkan, Metal, DX12 or GL; lavapipe on a
+    /// machine without a GPU). Fails with [`GpuError::NoAdapter`] when there is none.
+    pub fn new() -> Result<Renderer, GpuError> {
+        Renderer::from_gpu(Gpu::new(instance(), None)?)
+    }
+
+    /// A renderer whose adapter can present to `surface`, which must come from `instance`.
+    pub fn for_surface(instance: wgpu::Instance, surface: &wgpu::Surface<'_>) -> Result<Renderer, GpuError> {
+        Renderer::from_gpu(Gpu::new(instance, Some(surface))?)
+    }
+
+    /// The instance the renderer's headless constructor uses (create window surfaces from it
+    /// and pass both to [`Renderer::for_surface`]).
+    pub fn default_instance() -> wgpu::Instance {
+        instance()
+    }
+
+    fn from_gpu(gpu: Gpu) -> Result<Renderer, GpuError> {
+        let layouts = Layouts::new(&gpu.device);
+        let pipelines = Pipelines::new(&gpu.device);
+        let data = FrameData::new(&gpu.device, &layouts);
+        gpu.take_errors()?;
+        Ok(Renderer {
+            gpu,
+            layouts,
+            pipelines,
+            meshes: MeshCache::default(),
+            data,
+            offscreen: None,
+            view_depth: None,
+            shade_pass: None,
+        })
+    }
+
+    /// The adapter's name and backend.
+    pub fn adapter_name(&self) -> String {
+        self.gpu.adapter_name()
+    }
+
+    /// The wgpu adapter.
+    pub fn adapter(&self) -> &wgpu::Adapter {
+        &self.gpu.adapter
+    }
+
+    /// The wgpu device.
+    pub fn device(&self) -> &wgpu::Device {
+        &self.gpu.device
+    }
+
+    /// The wgpu queue.
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.gpu.queue
+    }
+
+    /// The wgpu instance.
+    pub fn instance(&self) -> &wgpu::Instance {
+        &self.gpu.instance
+    }
+
+    /// How many render pipelines have been built so far (each variant once).
+    pub fn pipelines_built(&self) -> usize {
+        self.pipelines.built()
+    }
+
+    /// How many meshes are uploaded.
+    pub fn meshes_cached(&self) -> usize {
+        self.meshes.len()
+    }
+
+    /// Renders `frame` headless and reads back the linear colour and the depth; the 8-bit image
+    /// is encoded on the CPU with `material::Encoding`, as raster-cpu does.
+    pub fn render(&mut self, frame: &Frame) -> Result<Rendered, GpuError> {
+        self.gpu.check_lost()?;
+        self.check_frame(frame)?;
+        let (width, height) = (frame.output.width, frame.output.height);
+        if self.offscreen.as_ref().is_none_or(|o| o.size != (width, height)) {
+            self.offscreen = None;
+            self.offscreen = Some(Offscreen::new(&self.gpu.device, width, height)?);
+        }
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        let calls = self.prepare(frame, LINEAR_FORMAT, OutputMode::Raw)?;
+        let Some(target) = self.offscreen.as_ref() else {
+            return Err(GpuError::Wgpu("no offscreen target".into()));
+        };
+        let background = clear_color(frame.output.background, OutputMode::Raw);
+        self.encode(&mut encoder, &calls, &target.color_view, &target.depth.view, background);
+        target.copy(&mut encoder);
+        self.gpu.queue.submit([encoder.finish()]);
+        let (linear, depth) = target.read(&self.gpu)?;
+        self.meshes.prune();
+        Ok(Rendered::from_linear(width, height, linear, depth, frame.output.encoding))
+    }
+
+    /// Renders `frame` into `view` (for example a window surface's texture) of `format`,
+    /// `frame.output.width × height` pixels, encoding as `frame.output.encoding` asks (in the
+    /// shader for unorm targets, by the hardware for sRGB targets). Submits the work; does not
+    /// wait for it.
+    pub fn render_to_view(
+        &mut self,
+        frame: &Frame,
+        view: &wgpu::TextureView,
+        format: wgpu::TextureFormat,
+    ) -> Result<(), GpuError> {
+        self.gpu.check_lost()?;
+        self.check_frame(frame)?;
+        let mode = output_mode(format, frame.output.encoding);
+        let size = (frame.output.width, frame.output.height);
+        if self.view_depth.as_ref().is_none_or(|d| d.size != size) {
+            self.view_depth = Some(Depth::new(&self.gpu.device, size.0, size.1, false));
+        }
+        let calls = self.prepare(frame, format, mode)?;
+        let Some(depth) = self.view_depth.as_ref() else {
+            return Err(GpuError::Wgpu("no depth target".into()));
+        };
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        self.encode(&mut encoder, &calls, view, &depth.view, clear_color(frame.output.background, mode));
+        self.gpu.queue.submit([encoder.finish()]);
+        self.meshes.prune();
+        self.gpu.take_errors()
+    }
+
+    fn check_frame(&self, frame: &Frame) -> Result<(), GpuError> {
+        let (w, h) = (frame.output.width, frame.output.height);
+        if w == 0 || h == 0 {
+            return Err(GpuError::Frame(format!("output size {w}x{h} is empty: width and height must be at least 1")));
+        }
+        let max = self.gpu.device.limits().max_texture_dimension_2d;
+        for (what, v) in [("output width (pixels)", w), ("output height (pixels)", h)] {
+            if v > max {
+                return Err(GpuError::LimitExceeded { what, needed: v.into(), allowed: max.into() });
+            }
+        }
+        check_camera(&frame.camera)
+    }
+
+    /// Uploads everything `frame` needs and builds missing pipelines.
+    fn prepare(&mut self, frame: &Frame, format: wgpu::TextureFormat, mode: OutputMode) -> Result<Vec<DrawCall>, GpuError> {
+        let (device, queue) = (&self.gpu.device, &self.gpu.queue);
+        self.data.write_frame(device, queue, &self.layouts, frame, mode)?;
+        let calls = self.data.write_draws(device, queue, &self.layouts, &mut self.meshes, frame, format)?;
+        for call in &calls {
+            self.pipelines.ensure(device, &self.layouts, call.key);
+        }
+        self.gpu.take_errors()?;
+        Ok(calls)
+    }
+
+    fn encode(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        calls: &[DrawCall],
+        color: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+        background: wgpu::Color,
+    ) {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("kappa frame"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: color,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(background), store: wgpu::StoreOp::Store },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: depth,
+                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                stencil_ops: None,
+            }),
+            ..Default::default()
+        });
+        pass.set_bind_group(0, &self.data.frame_group, &[]);
+        for call in calls {
+            let (Some(pipeline), Some(mesh)) = (self.pipelines.get(&call.key), self.meshes.get(&call.mesh)) else {
+                continue;
+            };
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(1, &self.data.draw_group, &[call.offset]);
+            pass.set_bind_group(2, &mesh.bind_group, &[]);
+            pass.draw(0..call.vertex_count, 0..1);
+        }
+    }
+}
+
+/// The camera must give a finite projection.
+fn check_camera(c: &material::Camera) -> Result<(), GpuError> {
+    let bad = |field: &str, reason: String| Err(GpuError::Frame(format!("camera {field}: {reason}")));
+    if !(c.eye.is_finite() && c.target.is_finite() && c.up.is_finite()) {
+        return bad("eye", "eye, target and up must be finite".into());
+    }
+    if !(c.near.is_finite() && c.near > 0.0) {
+        return bad("near", format!("{} must be finite and > 0", c.near));
+    }
+    if !(c.far.is_finite() && c.far > c.near) {
+        return bad("far", format!("{} must be finite and > near ({})", c.far, c.near));
+    }
+    if !(c.fov_y_deg.is_finite() && c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0) {
+        return bad("fov_y_deg", format!("{} must be in (0, 180)", c.fov_y_deg));
+    }
+    Ok(())
+}
+
+/// How the shader must write colours into a target of `format` for `encoding`.
+pub(crate) fn output_mode(format: wgpu::TextureFormat, encoding: Encoding) -> OutputMode {
+    match (format.is_srgb(), encoding) {
+        (_, _) if format == LINEAR_FORMAT => OutputMode::Raw,
+        (true, Encoding::Srgb) => OutputMode::Clamp,
+        (true, Encoding::Linear) => OutputMode::ClampDecode,
+        (false, Encoding::Srgb) => OutputMode::Srgb,
+        (false, Encoding::Linear) => OutputMode::Clamp,
+    }
+}
+
+/// The clear value that, written through `mode`, stores the background as the shader would.
+fn clear_color(bg: Vec3, mode: OutputMode) -> wgpu::Color {
+    let clamp = |c: f32| if c.is_nan() { 0.0 } else { c.clamp(0.0, 1.0) };
+    let f = |c: f32| -> f64 {
+        match mode {
+            OutputMode::Raw => c as f64,
+            OutputMode::Clamp => clamp(c) as f64,
+            OutputMode::Srgb => linear_to_srgb(clamp(c)) as f64,
+            OutputMode::ClampDecode => srgb_to_linear(clamp(c)) as f64,
+        }
+    };
+    wgpu::Color { r: f(bg.x), g: f(bg.y), b: f(bg.z), a: 1.0 }
+}
+
+fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn output_modes() {
+        use wgpu::TextureFormat as F;
+        assert_eq!(output_mode(F::Rgba32Float, Encoding::Srgb), OutputMode::Raw);
+        assert_eq!(output_mode(F::Bgra8UnormSrgb, Encoding::Srgb), OutputMode::Clamp);
+        assert_eq!(output_mode(F::Bgra8Unorm, Encoding::Srgb), OutputMode::Srgb);
+        assert_eq!(output_mode(F::Bgra8Unorm, Encoding::Linear), OutputMode::Clamp);
+        assert_eq!(output_mode(F::Rgba8UnormSrgb, Encoding::Linear), OutputMode::ClampDecode);
+    }
+
+    #[test]
+    fn srgb_round_trip() {
+        for c in [0.0, 0.001, 0.2, 0.5, 1.0] {
+            assert!((srgb_to_linear(linear_to_srgb(c)) - c).abs() < 1e-5);
+        }
+    }
+}

@@ -1,0 +1,279 @@
+//! The same frames through raster-cpu and render-wgpu: at least 99.5% of the pixels within
+//! 2/255 per channel. On failure both images and a difference image are written to
+//! `target/parity/` (with `KAPPA_PARITY_IMAGES=1`, for every scene).
+
+mod common;
+
+use common::meshes::{colored, cube, plane, sphere};
+use glam::{Mat4, Quat, Vec3};
+use lighting_math::{Attenuation, Cone, Light, LightingOptions, Specular, TermSet, Viewer};
+use material::{Camera, Draw, Encoding, Frame, Material, Mesh, Output, Rendered, ShadingMode};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+const WIDTH: u32 = 192;
+const HEIGHT: u32 = 144;
+/// The largest per-channel difference a pixel may have to count as matching.
+const CHANNEL_TOLERANCE: u8 = 2;
+/// The share of pixels that must match.
+const MIN_MATCHING: f64 = 0.995;
+
+fn shiny() -> Material {
+    Material::new(Vec3::new(0.2, 0.1, 0.05), Vec3::new(0.8, 0.5, 0.3), Vec3::splat(0.6), Vec3::ZERO, 48.0).unwrap()
+}
+
+fn matte(c: Vec3) -> Material {
+    Material::new(c * 0.3, c, Vec3::splat(0.1), Vec3::ZERO, 8.0).unwrap()
+}
+
+fn draw(mesh: &Arc<Mesh>, transform: Mat4, material: Material, shading: ShadingMode) -> Draw {
+    Draw { mesh: mesh.clone(), transform, material, shading }
+}
+
+fn base(eye: Vec3, lights: Vec<Light>, draws: Vec<Draw>) -> Frame {
+    Frame {
+        camera: Camera { eye, target: Vec3::new(0.0, 0.2, 0.0), ..Camera::default() },
+        output: Output { width: WIDTH, height: HEIGHT, background: Vec3::new(0.02, 0.03, 0.05), encoding: Encoding::Srgb },
+        lighting: LightingOptions::default(),
+        cull_back_faces: false,
+        lights,
+        draws,
+    }
+}
+
+struct Meshes {
+    sphere: Arc<Mesh>,
+    cube: Arc<Mesh>,
+    floor: Arc<Mesh>,
+    colored_sphere: Arc<Mesh>,
+}
+
+fn meshes() -> Meshes {
+    Meshes {
+        sphere: Arc::new(sphere(1.0, 32, 16)),
+        cube: Arc::new(cube(0.6)),
+        floor: Arc::new(plane(6.0, 8)),
+        colored_sphere: Arc::new(colored(sphere(1.0, 24, 12))),
+    }
+}
+
+fn scene_of(m: &Meshes, mode: ShadingMode) -> Vec<Draw> {
+    vec![
+        draw(&m.sphere, Mat4::from_translation(Vec3::new(-0.9, 0.6, 0.0)), shiny(), mode),
+        draw(
+            &m.cube,
+            Mat4::from_rotation_translation(Quat::from_euler(glam::EulerRot::XYZ, 0.4, 0.7, 0.1), Vec3::new(1.1, 0.5, 0.3)),
+            matte(Vec3::new(0.3, 0.6, 0.9)),
+            mode,
+        ),
+        draw(&m.floor, Mat4::from_translation(Vec3::new(0.0, -0.6, 0.0)), matte(Vec3::splat(0.7)), mode),
+    ]
+}
+
+fn eye() -> Vec3 {
+    Vec3::new(0.8, 2.0, 5.5)
+}
+
+/// Every light kind, attenuation and cone form, shading mode and option, in at least 12 frames.
+fn scenes() -> Vec<(&'static str, Frame)> {
+    let m = meshes();
+    let point = Light::point(Vec3::new(2.0, 3.0, 2.5), Vec3::new(1.0, 0.95, 0.9), 1.2);
+    let classic = Light::point(Vec3::new(-2.0, 2.0, 1.5), Vec3::new(1.0, 0.6, 0.3), 6.0)
+        .with_attenuation(Attenuation::Classic { constant: 1.0, linear: 0.3, quadratic: 0.2 });
+    let ranged = Light::point(Vec3::new(0.5, 1.5, 1.5), Vec3::new(0.4, 0.8, 1.0), 5.0)
+        .with_attenuation(Attenuation::Range { range: 4.0 });
+    let spot_classic = Light::spot(Vec3::new(0.0, 4.0, 1.0), Vec3::new(0.0, -1.0, -0.2).normalize(), Vec3::ONE, 2.0)
+        .with_cone(Cone::Classic { cutoff_deg: 35.0, exponent: 6.0 });
+    let spot_smooth = Light::spot(Vec3::new(-1.0, 3.5, 2.0), Vec3::new(0.2, -1.0, -0.4).normalize(), Vec3::ONE, 3.0)
+        .with_cone(Cone::Smooth { inner_deg: 15.0, outer_deg: 30.0 })
+        .with_attenuation(Attenuation::Classic { constant: 0.5, linear: 0.1, quadratic: 0.05 });
+    let sun = Light::directional(Vec3::new(-0.4, -1.0, -0.6), Vec3::new(1.0, 0.9, 0.8), 0.9);
+    let sky = Light::ambient(Vec3::new(0.3, 0.35, 0.5), 0.4);
+
+    let mut v = Vec::new();
+    for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+        let name = match mode {
+            ShadingMode::Flat => "flat point+ambient",
+            ShadingMode::Gouraud => "gouraud point+ambient",
+            ShadingMode::Phong => "phong point+ambient",
+        };
+        v.push((name, base(eye(), vec![point, sky], scene_of(&m, mode))));
+    }
+    v.push(("phong classic attenuation", base(eye(), vec![classic, sky], scene_of(&m, ShadingMode::Phong))));
+    v.push(("gouraud range attenuation", base(eye(), vec![ranged, sun], scene_of(&m, ShadingMode::Gouraud))));
+    v.push(("phong classic spot", base(eye(), vec![spot_classic], scene_of(&m, ShadingMode::Phong))));
+    v.push(("phong smooth spot", base(eye(), vec![spot_smooth, sky], scene_of(&m, ShadingMode::Phong))));
+    v.push(("flat directional", base(eye(), vec![sun], scene_of(&m, ShadingMode::Flat))));
+
+    let mut f = base(eye(), vec![point, sun], scene_of(&m, ShadingMode::Phong));
+    f.lighting = LightingOptions { specular: Specular::Phong, viewer: Viewer::Infinite, ..LightingOptions::default() };
+    v.push(("phong specular, infinite viewer", f));
+
+    let mut f = base(eye(), vec![point, spot_smooth], scene_of(&m, ShadingMode::Gouraud));
+    f.lighting = LightingOptions { specular: Specular::Phong, viewer: Viewer::Local, ..LightingOptions::default() };
+    v.push(("gouraud phong specular", f));
+
+    // Back faces: the floor seen from below, lit one- and two-sided, in every mode.
+    for (name, two_sided, mode) in [
+        ("phong one-sided back faces", false, ShadingMode::Phong),
+        ("phong two-sided back faces", true, ShadingMode::Phong),
+        ("gouraud two-sided back faces", true, ShadingMode::Gouraud),
+        ("flat two-sided back faces", true, ShadingMode::Flat),
+    ] {
+        let below = vec![
+            draw(&m.floor, Mat4::from_translation(Vec3::new(0.0, 0.8, 0.0)), shiny(), mode),
+            draw(&m.sphere, Mat4::from_translation(Vec3::new(0.0, -0.5, -0.5)), matte(Vec3::ONE), mode),
+        ];
+        let mut f = base(Vec3::new(0.5, -2.5, 4.0), vec![Light::point(Vec3::new(0.0, -1.5, 2.0), Vec3::ONE, 1.5), sky], below);
+        f.lighting.two_sided = two_sided;
+        v.push((name, f));
+    }
+
+    // Back-face culling, and mirrored transforms that keep their front faces.
+    let mut f = base(eye(), vec![point, sky], scene_of(&m, ShadingMode::Phong));
+    f.draws.push(draw(&m.floor, Mat4::from_rotation_x(-2.5) * Mat4::from_translation(Vec3::new(0.0, 0.0, 1.0)), shiny(), ShadingMode::Phong));
+    f.cull_back_faces = true;
+    v.push(("culling", f));
+    let mirror = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+    let mut mirrored = scene_of(&m, ShadingMode::Flat);
+    for d in &mut mirrored {
+        d.transform = mirror * d.transform;
+    }
+    mirrored[0].shading = ShadingMode::Phong;
+    let mut f = base(eye(), vec![point, spot_classic], mirrored);
+    f.cull_back_faces = true;
+    v.push(("mirrored, culled", f));
+
+    // Vertex colours tint the diffuse colour; non-uniform scale (the normal matrix).
+    let tinted = vec![
+        draw(&m.colored_sphere, Mat4::from_scale_rotation_translation(Vec3::new(1.4, 0.8, 1.0), Quat::from_rotation_y(0.5), Vec3::new(-0.6, 0.5, 0.0)), matte(Vec3::ONE), ShadingMode::Phong),
+        draw(&m.colored_sphere, Mat4::from_translation(Vec3::new(1.3, 0.5, 0.5)), matte(Vec3::ONE), ShadingMode::Gouraud),
+        draw(&m.colored_sphere, Mat4::from_scale_rotation_translation(Vec3::splat(0.5), Quat::IDENTITY, Vec3::new(0.3, -0.2, 1.8)), matte(Vec3::ONE), ShadingMode::Flat),
+    ];
+    v.push(("vertex colours, non-uniform scale", base(eye(), vec![point, sun, sky], tinted)));
+
+    // Linear encoding, global ambient, emissive, one term only.
+    let mut f = base(eye(), vec![point, ranged], scene_of(&m, ShadingMode::Phong));
+    f.output.encoding = Encoding::Linear;
+    f.lighting.global_ambient = Vec3::new(0.1, 0.05, 0.0);
+    f.draws[1].material = f.draws[1].material.with_emissive(Vec3::new(0.2, 0.0, 0.1)).unwrap();
+    v.push(("linear encoding, global ambient, emissive", f));
+    let mut f = base(eye(), vec![point, spot_classic], scene_of(&m, ShadingMode::Phong));
+    f.lighting.terms = TermSet::SPECULAR;
+    v.push(("specular term only", f));
+
+    // Many lights of every kind; the near plane cutting the floor.
+    let many: Vec<Light> = (0..64)
+        .map(|i| {
+            let a = i as f32 * 0.7;
+            let p = Vec3::new(3.0 * a.cos(), 0.5 + (i % 5) as f32 * 0.6, 3.0 * a.sin());
+            let c = Vec3::new(0.5 + 0.5 * a.sin(), 0.5 + 0.5 * (a * 1.3).cos(), 0.6) * 0.08;
+            match i % 4 {
+                0 => Light::point(p, c, 1.0),
+                1 => Light::point(p, c, 3.0).with_attenuation(Attenuation::Range { range: 3.5 }),
+                2 => Light::spot(p, (Vec3::ZERO - p).normalize(), c, 2.0).with_cone(Cone::Smooth { inner_deg: 10.0, outer_deg: 35.0 }),
+                _ => Light::directional(-p.normalize(), c, 0.5),
+            }
+        })
+        .collect();
+    v.push(("64 lights", base(eye(), many, scene_of(&m, ShadingMode::Phong))));
+    let mut f = base(Vec3::new(0.0, 0.1, 2.0), vec![point, sky], scene_of(&m, ShadingMode::Gouraud));
+    f.camera.target = Vec3::new(0.0, -0.3, 0.0);
+    f.camera.near = 0.5;
+    v.push(("near plane clipping", f));
+    v
+}
+
+fn out_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/parity")
+}
+
+fn save(path: &PathBuf, img: &Rendered) {
+    let _ = image::save_buffer(path, &img.rgba8, img.width, img.height, image::ColorType::Rgba8);
+}
+
+/// Writes the two renders and their difference (scaled ×32) for a failing scene.
+fn write_failure(name: &str, gpu: &Rendered, cpu: &Rendered) -> PathBuf {
+    let dir = out_dir();
+    let _ = std::fs::create_dir_all(&dir);
+    let stem: String = name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+    save(&dir.join(format!("{stem}-wgpu.png")), gpu);
+    save(&dir.join(format!("{stem}-cpu.png")), cpu);
+    let diff: Vec<u8> = gpu
+        .rgba8
+        .chunks_exact(4)
+        .zip(cpu.rgba8.chunks_exact(4))
+        .flat_map(|(a, b)| {
+            let d = |i: usize| (a[i].abs_diff(b[i]) as u32 * 32).min(255) as u8;
+            [d(0), d(1), d(2), 255]
+        })
+        .collect();
+    let path = dir.join(format!("{stem}-diff.png"));
+    let _ = image::save_buffer(&path, &diff, gpu.width, gpu.height, image::ColorType::Rgba8);
+    path
+}
+
+struct Stats {
+    matching: f64,
+    max_diff: u8,
+    covered_gpu: f64,
+    covered_cpu: f64,
+}
+
+fn compare(gpu: &Rendered, cpu: &Rendered) -> Stats {
+    let n = (gpu.width * gpu.height) as usize;
+    let mut ok = 0usize;
+    let mut max_diff = 0u8;
+    for (a, b) in gpu.rgba8.chunks_exact(4).zip(cpu.rgba8.chunks_exact(4)) {
+        let d = (0..4).map(|i| a[i].abs_diff(b[i])).max().unwrap_or(0);
+        max_diff = max_diff.max(d);
+        if d <= CHANNEL_TOLERANCE {
+            ok += 1;
+        }
+    }
+    let covered = |r: &Rendered| r.depth.iter().filter(|d| **d < 1.0).count() as f64 / n as f64;
+    Stats { matching: ok as f64 / n as f64, max_diff, covered_gpu: covered(gpu), covered_cpu: covered(cpu) }
+}
+
+#[test]
+fn gpu_matches_cpu_on_every_scene() {
+    let Some(mut gpu) = common::gpu("parity") else { return };
+    let mut cpu = raster_cpu::Renderer::new();
+    let scenes = scenes();
+    assert!(scenes.len() >= 12);
+    let mut failures = Vec::new();
+    eprintln!("{:<44} {:>9} {:>5} {:>8}", "scene", "matching", "max", "covered");
+    for (name, frame) in &scenes {
+        let g = gpu.render(frame).unwrap_or_else(|e| panic!("{name}: wgpu: {e}"));
+        let c = cpu.render(frame).unwrap_or_else(|e| panic!("{name}: raster-cpu: {e}"));
+        assert_eq!((g.width, g.height, g.rgba8.len()), (c.width, c.height, c.rgba8.len()), "{name}: sizes");
+        let s = compare(&g, &c);
+        eprintln!("{name:<44} {:>8.3}% {:>5} {:>7.1}%", s.matching * 100.0, s.max_diff, s.covered_gpu * 100.0);
+        assert!(s.covered_gpu > 0.05 && s.covered_cpu > 0.05, "{name}: the scene covers too little to compare");
+        if std::env::var_os("KAPPA_PARITY_IMAGES").is_some() {
+            write_failure(name, &g, &c);
+        }
+        if s.matching < MIN_MATCHING {
+            let path = write_failure(name, &g, &c);
+            failures.push(format!("{name}: {:.3}% of pixels within {CHANNEL_TOLERANCE}/255 (max diff {}), see {}", s.matching * 100.0, s.max_diff, path.display()));
+        }
+    }
+    assert!(failures.is_empty(), "parity failures:\n{}", failures.join("\n"));
+}
+
+#[test]
+fn test_meshes_face_outward() {
+    for (name, mesh, out) in [
+        ("sphere", sphere(1.0, 12, 6), None),
+        ("cube", cube(1.0), None),
+        ("plane", plane(2.0, 3), Some(Vec3::Y)),
+    ] {
+        mesh.validate().unwrap();
+        for t in mesh.indices.chunks_exact(3) {
+            let p = |i: u32| mesh.positions[i as usize];
+            let n = (p(t[1]) - p(t[0])).cross(p(t[2]) - p(t[0]));
+            let c = (p(t[0]) + p(t[1]) + p(t[2])) / 3.0;
+            assert!(n.dot(out.unwrap_or(c)) > 0.0, "{name}: triangle {t:?} faces inward");
+        }
+    }
+}

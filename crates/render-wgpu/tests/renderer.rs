@@ -1,0 +1,229 @@
+//! Behaviour of the GPU renderer: caching, limits, errors, read-back layout, render targets.
+
+mod common;
+
+use common::meshes::{cube, plane, sphere};
+use glam::{Mat4, Vec3};
+use lighting_math::Light;
+use material::{Draw, Encoding, Frame, Material, Mesh, Output, Rendered, ShadingMode};
+use render_wgpu::{GpuError, Renderer, wgpu};
+use std::sync::Arc;
+
+fn frame(width: u32, height: u32, lights: Vec<Light>, mesh: &Arc<Mesh>, shading: ShadingMode) -> Frame {
+    Frame {
+        output: Output { width, height, background: Vec3::new(0.1, 0.2, 0.3), encoding: Encoding::Srgb },
+        lights,
+        draws: vec![Draw { mesh: mesh.clone(), transform: Mat4::IDENTITY, material: Material::default(), shading }],
+        ..Frame::default()
+    }
+}
+
+fn ring_of_lights(n: usize) -> Vec<Light> {
+    (0..n)
+        .map(|i| {
+            let a = i as f32 * 2.399;
+            Light::point(Vec3::new(3.0 * a.cos(), 3.0 * a.sin(), 3.0), Vec3::ONE, 1.0 / n as f32)
+        })
+        .collect()
+}
+
+fn covered(r: &Rendered) -> usize {
+    r.depth.iter().filter(|d| **d < 1.0).count()
+}
+
+#[test]
+fn pipelines_are_built_once_whatever_the_light_count() {
+    let Some(mut gpu) = common::gpu("pipelines") else { return };
+    let mesh = Arc::new(sphere(1.0, 24, 12));
+    let mut last = None;
+    for (i, n) in [0usize, 1, 7, 300, 5000, 3].into_iter().enumerate() {
+        let r = gpu.render(&frame(64, 48, ring_of_lights(n), &mesh, ShadingMode::Phong)).expect("render");
+        if i == 0 {
+            assert_eq!(gpu.pipelines_built(), 1);
+        }
+        assert_eq!(gpu.pipelines_built(), 1, "{n} lights rebuilt a pipeline");
+        assert!(covered(&r) > 200);
+        if let Some(prev) = last.replace(r.rgba8.clone()) {
+            assert_ne!(prev, r.rgba8, "{n} lights rendered the same image as the previous count");
+        }
+    }
+    for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Flat] {
+        gpu.render(&frame(64, 48, ring_of_lights(2), &mesh, mode)).expect("render");
+    }
+    assert_eq!(gpu.pipelines_built(), 3, "one pipeline per shading mode");
+    let mut culled = frame(64, 48, ring_of_lights(2), &mesh, ShadingMode::Flat);
+    culled.cull_back_faces = true;
+    gpu.render(&culled).expect("render");
+    gpu.render(&culled).expect("render");
+    assert_eq!(gpu.pipelines_built(), 4, "culling is a variant, built once");
+}
+
+#[test]
+fn ten_thousand_lights_are_all_summed() {
+    let Some(mut gpu) = common::gpu("many lights") else { return };
+    let mesh = Arc::new(plane(4.0, 1));
+    let mut f = frame(16, 16, Vec::new(), &mesh, ShadingMode::Phong);
+    f.draws[0].transform = Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2);
+    f.output.encoding = Encoding::Linear;
+    // 10 000 ambient lights of 1e-4 each: 1.0 ⊗ m_a (0.8) only if every one of them is read.
+    f.lights = vec![Light::ambient(Vec3::ONE, 1e-4); 10_000];
+    let r = gpu.render(&f).expect("render");
+    let centre = r.linear[8 * 16 + 8];
+    assert!((centre[0] - 0.8).abs() < 1e-3, "sum of 10000 lights: {centre:?}");
+}
+
+#[test]
+fn limits_and_bad_frames_are_errors() {
+    let Some(mut gpu) = common::gpu("limits") else { return };
+    let mesh = Arc::new(cube(0.5));
+    let max = gpu.device().limits().max_texture_dimension_2d;
+    match gpu.render(&frame(max + 1, 4, Vec::new(), &mesh, ShadingMode::Flat)) {
+        Err(GpuError::LimitExceeded { needed, allowed, .. }) => assert_eq!((needed, allowed), (u64::from(max) + 1, u64::from(max))),
+        other => panic!("expected LimitExceeded, got {other:?}"),
+    }
+    assert!(matches!(gpu.render(&frame(0, 4, Vec::new(), &mesh, ShadingMode::Flat)), Err(GpuError::Frame(_))));
+    let mut f = frame(8, 8, Vec::new(), &mesh, ShadingMode::Flat);
+    f.camera.near = 0.0;
+    let err = gpu.render(&f).unwrap_err();
+    assert!(err.to_string().contains("near"), "{err}");
+    // The renderer is still usable afterwards.
+    assert!(covered(&gpu.render(&frame(8, 8, Vec::new(), &mesh, ShadingMode::Flat)).expect("render")) > 0);
+}
+
+#[test]
+fn malformed_meshes_are_skipped() {
+    let Some(mut gpu) = common::gpu("malformed") else { return };
+    let bad = Arc::new(Mesh { positions: vec![Vec3::ZERO; 3], normals: vec![Vec3::Z; 3], colors: None, indices: vec![0, 1, 7] });
+    let good = Arc::new(cube(0.5));
+    let mut f = frame(16, 16, Vec::new(), &bad, ShadingMode::Phong);
+    let r = gpu.render(&f).expect("render");
+    assert_eq!(covered(&r), 0);
+    assert!(r.linear.iter().all(|c| *c == [0.1, 0.2, 0.3]), "background in the linear buffer");
+    f.draws.push(Draw { mesh: good, ..f.draws[0].clone() });
+    assert!(covered(&gpu.render(&f).expect("render")) > 0);
+}
+
+#[test]
+fn odd_sizes_read_back_unpadded_rows() {
+    let Some(mut gpu) = common::gpu("odd sizes") else { return };
+    let mesh = Arc::new(sphere(1.0, 16, 8));
+    let mut cpu = raster_cpu::Renderer::new();
+    for (w, h) in [(1, 1), (37, 23), (65, 3), (257, 11)] {
+        let f = frame(w, h, vec![Light::directional(Vec3::new(-1.0, -1.0, -1.0), Vec3::ONE, 1.0)], &mesh, ShadingMode::Flat);
+        let g = gpu.render(&f).expect("render");
+        let c = cpu.render(&f).expect("cpu");
+        assert_eq!((g.rgba8.len(), g.linear.len(), g.depth.len()), ((w * h * 4) as usize, (w * h) as usize, (w * h) as usize));
+        let close = g.rgba8.chunks(4).zip(c.rgba8.chunks(4)).filter(|(a, b)| a.iter().zip(*b).all(|(x, y)| x.abs_diff(*y) <= 2)).count();
+        assert!(close as f64 >= 0.99 * (w * h) as f64, "{w}x{h}: {close} of {} pixels match the CPU", w * h);
+        for (dg, dc) in g.depth.iter().zip(&c.depth) {
+            assert!((0.0..=1.0).contains(dg));
+            assert!((dg - dc).abs() < 1e-3 || (*dg == 1.0) != (*dc == 1.0), "depth {dg} vs {dc}");
+        }
+    }
+}
+
+#[test]
+fn back_faces_are_culled_and_mirrors_keep_their_front_faces() {
+    let Some(mut gpu) = common::gpu("culling") else { return };
+    let mesh = Arc::new(plane(2.0, 1));
+    // Facing away from the camera (its normal is −Z after the rotation).
+    let away = Mat4::from_rotation_x(-std::f32::consts::FRAC_PI_2);
+    let mut f = frame(32, 32, vec![Light::ambient(Vec3::ONE, 1.0)], &mesh, ShadingMode::Flat);
+    f.draws[0].transform = away;
+    assert!(covered(&gpu.render(&f).expect("render")) > 100, "drawn without culling");
+    f.cull_back_faces = true;
+    assert_eq!(covered(&gpu.render(&f).expect("render")), 0, "culled");
+    // Mirrored: a closed cube keeps its front faces, so culling leaves it whole.
+    let cube = Arc::new(cube(0.7));
+    let mut f = frame(32, 32, vec![Light::ambient(Vec3::ONE, 1.0)], &cube, ShadingMode::Flat);
+    f.cull_back_faces = true;
+    f.draws[0].transform = Mat4::from_rotation_y(0.5);
+    let plain = covered(&gpu.render(&f).expect("render"));
+    f.draws[0].transform = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)) * Mat4::from_rotation_y(-0.5);
+    let mirrored = covered(&gpu.render(&f).expect("render"));
+    assert!(plain > 100 && plain.abs_diff(mirrored) <= 4, "plain {plain} vs mirrored {mirrored}");
+}
+
+#[test]
+fn meshes_are_uploaded_once_and_dropped_with_the_mesh() {
+    let Some(mut gpu) = common::gpu("mesh cache") else { return };
+    let mesh = Arc::new(cube(0.5));
+    let f = frame(8, 8, Vec::new(), &mesh, ShadingMode::Gouraud);
+    gpu.render(&f).expect("render");
+    gpu.render(&f).expect("render");
+    assert_eq!(gpu.meshes_cached(), 1);
+    let other = Arc::new(sphere(0.5, 8, 4));
+    let f2 = frame(8, 8, Vec::new(), &other, ShadingMode::Gouraud);
+    gpu.render(&f2).expect("render");
+    assert_eq!(gpu.meshes_cached(), 2);
+    drop(f);
+    drop(mesh);
+    gpu.render(&f2).expect("render");
+    assert_eq!(gpu.meshes_cached(), 1, "the dropped mesh's buffers are released");
+}
+
+/// Renders into caller-owned 8-bit textures (as into a window surface) and reads them back.
+fn render_into(gpu: &mut Renderer, f: &Frame, format: wgpu::TextureFormat) -> Vec<u8> {
+    let device = gpu.device().clone();
+    let (w, h) = (f.output.width, f.output.height);
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: None,
+        size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = texture.create_view(&Default::default());
+    gpu.render_to_view(f, &view, format).expect("render_to_view");
+    let row = (w * 4).div_ceil(256) * 256;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size: u64::from(row * h),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut enc = device.create_command_encoder(&Default::default());
+    enc.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo { buffer: &buffer, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(row), rows_per_image: None } },
+        wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+    );
+    gpu.queue().submit([enc.finish()]);
+    buffer.map_async(wgpu::MapMode::Read, .., |r| r.expect("map"));
+    device.poll(wgpu::PollType::wait_indefinitely()).expect("poll");
+    let data = buffer.get_mapped_range(..).expect("mapped");
+    data.chunks(row as usize).flat_map(|r| r[..(w * 4) as usize].to_vec()).collect()
+}
+
+#[test]
+fn render_to_view_encodes_like_the_read_back() {
+    let Some(mut gpu) = common::gpu("render_to_view") else { return };
+    let mesh = Arc::new(sphere(1.0, 24, 12));
+    for encoding in [Encoding::Srgb, Encoding::Linear] {
+        let mut f = frame(48, 40, vec![Light::point(Vec3::new(2.0, 2.0, 3.0), Vec3::ONE, 1.0)], &mesh, ShadingMode::Phong);
+        f.output.encoding = encoding;
+        let reference = gpu.render(&f).expect("render").rgba8;
+        for format in [wgpu::TextureFormat::Rgba8Unorm, wgpu::TextureFormat::Rgba8UnormSrgb] {
+            let got = render_into(&mut gpu, &f, format);
+            let worst = got.iter().zip(&reference).map(|(a, b)| a.abs_diff(*b)).max().unwrap_or(0);
+            assert!(worst <= 1, "{encoding:?} into {format:?}: worst difference {worst}");
+        }
+    }
+}
+
+#[test]
+fn a_lost_device_is_an_error_not_a_panic() {
+    let Some(mut gpu) = common::gpu("device lost") else { return };
+    let mesh = Arc::new(cube(0.5));
+    let f = frame(8, 8, Vec::new(), &mesh, ShadingMode::Flat);
+    gpu.render(&f).expect("render");
+    gpu.device().destroy();
+    let _ = gpu.device().poll(wgpu::PollType::Poll);
+    match gpu.render(&f) {
+        Err(GpuError::DeviceLost(reason)) => assert!(reason.contains("Destroyed"), "{reason}"),
+        other => panic!("expected DeviceLost, got {other:?}"),
+    }
+}

@@ -1,0 +1,57 @@
+//! Every WGSL file of the crate is used by a shader module, and every module parses and
+//! validates with naga (the compiler wgpu uses), without a GPU.
+
+use render_wgpu::shaders::modules;
+use render_wgpu::wgpu::naga;
+use std::path::Path;
+
+fn wgsl_files() -> Vec<String> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders");
+    let entries = std::fs::read_dir(&dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+    let mut names: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".wgsl"))
+        .collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn every_shader_file_is_part_of_a_module() {
+    let files = wgsl_files();
+    assert!(!files.is_empty(), "no .wgsl file found under shaders/");
+    let used: Vec<&str> = modules().iter().flat_map(|(_, parts, _)| parts.clone()).collect();
+    for f in &files {
+        assert!(used.contains(&f.as_str()), "shaders/{f} is not part of any shader module");
+    }
+    for (name, parts, source) in modules() {
+        for p in parts {
+            let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders").join(p))
+                .unwrap_or_else(|e| panic!("{p}: {e}"));
+            assert!(source.contains(text.trim()), "module {name} does not contain {p}");
+        }
+    }
+}
+
+#[test]
+fn every_module_validates_with_naga() {
+    let modules = modules();
+    assert!(modules.len() >= 2, "expected the render and the compute module");
+    for (name, _, source) in modules {
+        let module = naga::front::wgsl::parse_str(&source)
+            .unwrap_or_else(|e| panic!("module {name}: {}", e.emit_to_string(&source)));
+        let mut validator = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all());
+        if let Err(e) = validator.validate(&module) {
+            panic!("module {name}: {}", e.emit_to_string(&source));
+        }
+        let entry_points: Vec<&str> = module.entry_points.iter().map(|e| e.name.as_str()).collect();
+        let expected: &[&str] = match name {
+            "render" => &["vs_flat", "fs_flat", "vs_gouraud", "fs_gouraud", "vs_phong", "fs_phong"],
+            _ => &["cs_shade"],
+        };
+        for e in expected {
+            assert!(entry_points.contains(e), "module {name} lacks entry point {e}: {entry_points:?}");
+        }
+    }
+}

@@ -1,0 +1,160 @@
+//! The components of a kappa world.
+//!
+//! An entity is drawn when it has a [`MeshHandle`]; it takes its [`material::Material`] (or the
+//! default material) and an optional [`Shading`] override. An entity lights the scene when it
+//! has a [`LightSource`], and views it when it has a [`material::Camera`]. Any entity may have a
+//! local [`Transform`] and a [`Parent`]; [`crate::propagate_transforms`] turns those into a
+//! [`GlobalTransform`] (model to world space) that every other system reads.
+
+use glam::{Mat4, Quat, Vec3};
+use hecs::{Entity, World};
+use lighting_math::Light;
+use material::{Mesh, ShadingMode};
+use std::sync::Arc;
+
+use crate::bounds::Aabb;
+
+/// A local transform: translation, rotation and scale, composed as `T·R·S` (a point maps as
+/// `T·R·S·p`), relative to the [`Parent`] if there is one, else to the world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transform {
+    /// Translation.
+    pub translation: Vec3,
+    /// Rotation (a unit quaternion).
+    pub rotation: Quat,
+    /// Per-axis scale.
+    pub scale: Vec3,
+}
+
+impl Default for Transform {
+    fn default() -> Self {
+        Transform::IDENTITY
+    }
+}
+
+impl Transform {
+    /// No translation, rotation or scale.
+    pub const IDENTITY: Transform = Transform { translation: Vec3::ZERO, rotation: Quat::IDENTITY, scale: Vec3::ONE };
+
+    /// A translation only.
+    pub fn from_translation(translation: Vec3) -> Transform {
+        Transform { translation, ..Transform::IDENTITY }
+    }
+
+    /// The same transform with another rotation.
+    pub fn with_rotation(self, rotation: Quat) -> Transform {
+        Transform { rotation, ..self }
+    }
+
+    /// The same transform with another scale.
+    pub fn with_scale(self, scale: Vec3) -> Transform {
+        Transform { scale, ..self }
+    }
+
+    /// The matrix `T·R·S`.
+    pub fn matrix(&self) -> Mat4 {
+        Mat4::from_scale_rotation_translation(self.scale, self.rotation, self.translation)
+    }
+}
+
+/// The parent of an entity in the transform hierarchy.
+///
+/// Build it with [`set_parent`], which refuses links that would close a cycle. A cycle made by
+/// other means (moving a `Parent` between entities) is detected by
+/// [`crate::propagate_transforms`], which reports the entities involved and gives them no
+/// [`GlobalTransform`].
+#[derive(Debug, PartialEq, Eq)]
+pub struct Parent(Entity);
+
+impl Parent {
+    /// The parent entity.
+    pub fn entity(&self) -> Entity {
+        self.0
+    }
+}
+
+/// Why [`set_parent`] refused a link.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum HierarchyError {
+    /// One of the two entities does not exist.
+    #[error("entity {0:?} does not exist")]
+    NoSuchEntity(Entity),
+    /// The parent is the child itself or one of its descendants.
+    #[error("making {parent:?} the parent of {child:?} would close a cycle")]
+    Cycle {
+        /// The would-be child.
+        child: Entity,
+        /// The would-be parent.
+        parent: Entity,
+    },
+}
+
+/// Makes `parent` the parent of `child`, refusing links that would close a cycle.
+pub fn set_parent(world: &mut World, child: Entity, parent: Entity) -> Result<(), HierarchyError> {
+    for e in [child, parent] {
+        if !world.contains(e) {
+            return Err(HierarchyError::NoSuchEntity(e));
+        }
+    }
+    let mut at = Some(parent);
+    let mut steps = 0usize;
+    while let Some(e) = at {
+        if e == child || steps > world.len() as usize {
+            return Err(HierarchyError::Cycle { child, parent });
+        }
+        at = world.get::<&Parent>(e).ok().map(|p| p.0);
+        steps += 1;
+    }
+    world.insert_one(child, Parent(parent)).map_err(|_| HierarchyError::NoSuchEntity(child))
+}
+
+/// Model to world space, written by [`crate::propagate_transforms`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GlobalTransform(pub Mat4);
+
+/// A shared mesh with its model-space bounding box, computed once.
+#[derive(Clone, Debug)]
+pub struct MeshHandle {
+    mesh: Arc<Mesh>,
+    bounds: Option<Aabb>,
+}
+
+impl MeshHandle {
+    /// Wraps a mesh.
+    pub fn new(mesh: Mesh) -> MeshHandle {
+        MeshHandle::from_arc(Arc::new(mesh))
+    }
+
+    /// Shares a mesh that is already behind an `Arc`.
+    pub fn from_arc(mesh: Arc<Mesh>) -> MeshHandle {
+        let bounds = Aabb::of_points(&mesh.positions);
+        MeshHandle { mesh, bounds }
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Arc<Mesh> {
+        &self.mesh
+    }
+
+    /// The model-space bounding box of the finite positions (`None` when there are none).
+    pub fn bounds(&self) -> Option<Aabb> {
+        self.bounds
+    }
+}
+
+/// A light, given in the entity's local space: positions and directions are transformed by the
+/// entity's [`GlobalTransform`] (when it has one) when the frame is gathered.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightSource(pub Light);
+
+/// A per-object shading mode, overriding the frame's default.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shading(pub ShadingMode);
+
+/// A human-readable name, used in reports.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Name(pub String);
+
+/// Marks the camera to render from when the world has several.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ActiveCamera;

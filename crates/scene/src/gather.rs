@@ -1,0 +1,171 @@
+//! The lighting system: lights (in world space) and visible draws → a [`Frame`].
+
+use glam::{Mat4, Vec3};
+use hecs::{Entity, World};
+use lighting_math::{Light, LightKind, LightingOptions};
+use material::{Camera, Draw, Frame, Material, Output, ShadingMode};
+
+use crate::bounds::{Aabb, Frustum};
+use crate::components::{ActiveCamera, GlobalTransform, LightSource, MeshHandle, Name, Parent, Shading, Transform};
+use crate::report::{GatherReport, LightCounts, Skipped};
+
+/// The per-frame settings that are not components: output, reflection-model options, back-face
+/// culling and the default shading mode (the scene file's `[output]` and `[shading]`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FrameSettings {
+    /// Image size, background, encoding.
+    pub output: Output,
+    /// Phong/Blinn, viewer, two-sided, global ambient, terms.
+    pub lighting: LightingOptions,
+    /// Skip clockwise triangles.
+    pub cull_back_faces: bool,
+    /// The shading mode of draws without a [`Shading`] component.
+    pub shading: ShadingMode,
+}
+
+fn name_of(world: &World, e: Entity) -> String {
+    world.get::<&Name>(e).map(|n| n.0.clone()).unwrap_or_else(|_| format!("entity {}", e.id()))
+}
+
+fn skipped(world: &World, entity: Entity, reason: impl Into<String>) -> Skipped {
+    Skipped { entity, name: name_of(world, entity), reason: reason.into() }
+}
+
+/// The model-to-world matrix of an entity, or `None` when it has a transform or parent that
+/// [`crate::propagate_transforms`] could not resolve (or has not been run for).
+fn world_matrix(world: &World, e: Entity) -> Option<Mat4> {
+    if let Ok(g) = world.get::<&GlobalTransform>(e) {
+        return Some(g.0);
+    }
+    let placed = world.satisfies::<&Transform>(e) || world.satisfies::<&Parent>(e);
+    (!placed).then_some(Mat4::IDENTITY)
+}
+
+/// The camera: the one marked [`ActiveCamera`], else the one with the lowest entity id; its
+/// eye, target and up are transformed by its global transform.
+fn gather_camera(world: &World) -> (Camera, Option<Entity>) {
+    let mut cams: Vec<(bool, u32, Entity, Camera)> = world
+        .query::<(Entity, &Camera, Option<&ActiveCamera>)>()
+        .iter()
+        .map(|(e, c, a)| (a.is_none(), e.id(), e, *c))
+        .collect();
+    cams.sort_by_key(|c| (c.0, c.1));
+    let Some(&(_, _, e, cam)) = cams.first() else { return (Camera::default(), None) };
+    let Some(m) = world_matrix(world, e) else { return (cam, Some(e)) };
+    let up = m.transform_vector3(cam.up).try_normalize().unwrap_or(cam.up);
+    (Camera { eye: m.transform_point3(cam.eye), target: m.transform_point3(cam.target), up, ..cam }, Some(e))
+}
+
+/// A light's geometry mapped to world space by `m`.
+pub fn light_to_world(light: &Light, m: Mat4) -> Light {
+    let dir = |d: Vec3| m.transform_vector3(d).normalize_or_zero();
+    let kind = match light.kind {
+        LightKind::Point { position, attenuation } => {
+            LightKind::Point { position: m.transform_point3(position), attenuation }
+        }
+        LightKind::Spot { position, direction, attenuation, cone } => {
+            LightKind::Spot { position: m.transform_point3(position), direction: dir(direction), attenuation, cone }
+        }
+        LightKind::Directional { direction } => LightKind::Directional { direction: dir(direction) },
+        LightKind::Ambient => LightKind::Ambient,
+    };
+    Light { kind, ..*light }
+}
+
+struct Visible {
+    draw: Draw,
+    bounds: Aabb,
+}
+
+fn gather_draws(world: &World, settings: &FrameSettings, frustum: &Frustum, report: &mut GatherReport) -> Vec<Visible> {
+    let mut query = world.query::<(Entity, &MeshHandle, Option<&Material>, Option<&Shading>)>();
+    let mut items: Vec<_> = query.iter().collect();
+    items.sort_by_key(|(e, ..)| e.id());
+    let mut visible = Vec::new();
+    for (e, handle, mat, shading) in items {
+        let Some(m) = world_matrix(world, e) else {
+            report.invalid.push(skipped(world, e, "on a parent cycle (no global transform)"));
+            continue;
+        };
+        if let Err(err) = handle.mesh().validate() {
+            report.invalid.push(skipped(world, e, format!("invalid mesh: {err}")));
+            continue;
+        }
+        let Some(bounds) = handle.bounds().and_then(|b| b.transformed(m)) else {
+            report.invalid.push(skipped(world, e, "mesh without finite vertices"));
+            continue;
+        };
+        if !frustum.intersects(&bounds) {
+            report.culled_draws.push(skipped(world, e, "outside the view frustum"));
+            continue;
+        }
+        let draw = Draw {
+            mesh: handle.mesh().clone(),
+            transform: m,
+            material: mat.copied().unwrap_or_default(),
+            shading: shading.map_or(settings.shading, |s| s.0),
+        };
+        visible.push(Visible { draw, bounds });
+    }
+    visible
+}
+
+fn gather_lights(world: &World, visible: &[Visible], report: &mut GatherReport) -> Vec<Light> {
+    let mut query = world.query::<(Entity, &LightSource)>();
+    let mut items: Vec<_> = query.iter().collect();
+    items.sort_by_key(|(e, _)| e.id());
+    let mut lights = Vec::new();
+    for (e, source) in items {
+        let Some(m) = world_matrix(world, e) else {
+            report.invalid.push(skipped(world, e, "on a parent cycle (no global transform)"));
+            continue;
+        };
+        let light = light_to_world(&source.0, m);
+        if let Err(err) = light.validate() {
+            report.invalid.push(skipped(world, e, format!("invalid light in world space: {err}")));
+            continue;
+        }
+        if let (Some(range), Some(p)) = (light.range(), light.position()) {
+            if !visible.iter().any(|v| v.bounds.distance_to(p) <= range) {
+                report.dropped_lights.push(skipped(world, e, format!("range {range} reaches no visible draw")));
+                continue;
+            }
+        }
+        lights.push(light);
+    }
+    lights
+}
+
+/// Gathers the frame: the camera, every light in world space whose range reaches a visible
+/// draw, and every draw whose world-space bounding box meets the view frustum.
+///
+/// Run [`crate::propagate_transforms`] first; entities with a transform but no
+/// [`GlobalTransform`] are reported as invalid and left out.
+pub fn gather_frame(world: &World, settings: &FrameSettings) -> (Frame, GatherReport) {
+    let mut report = GatherReport::default();
+    let (camera, cam_entity) = gather_camera(world);
+    report.camera = cam_entity;
+    let frustum = Frustum::from_view_projection(camera.view_projection(settings.output.aspect()));
+    let visible = gather_draws(world, settings, &frustum, &mut report);
+    let lights = gather_lights(world, &visible, &mut report);
+    let draws: Vec<Draw> = visible.into_iter().map(|v| v.draw).collect();
+    report.draws = draws.len();
+    report.triangles = draws.iter().map(|d| d.mesh.triangle_count()).sum();
+    report.lights = LightCounts::of(&lights);
+    let frame = Frame {
+        camera,
+        output: settings.output,
+        lighting: settings.lighting,
+        cull_back_faces: settings.cull_back_faces,
+        lights,
+        draws,
+    };
+    (frame, report)
+}
+
+/// Runs every system in order: [`crate::propagate_transforms`], then [`gather_frame`]
+/// (entities on parent cycles end up in the report's invalid list).
+pub fn build_frame(world: &mut World, settings: &FrameSettings) -> (Frame, GatherReport) {
+    crate::propagate_transforms(world);
+    gather_frame(world, settings)
+}

@@ -1,0 +1,291 @@
+//! glTF 2.0 loading (`.gltf` with external or embedded buffers, `.glb`).
+//!
+//! The file is parsed and validated by the `gltf` crate from a byte slice; buffers are resolved
+//! here ([`uri`]): `data:` URIs, the GLB binary chunk, and files inside the asset's folder only
+//! (no `..`, no absolute paths, no schemes such as `http:`). Every accessor is checked against
+//! its buffer before it is read ([`accessor`]), so malformed files are errors, never panics or
+//! large allocations.
+//!
+//! What is loaded: every mesh node of the default scene (scene 0 when none is named), with its
+//! node transform (TRS or matrix) and hierarchy; triangle lists, strips and fans (strips and
+//! fans become lists; points and lines are skipped and reported); u8, u16 and u32 indices and
+//! non-indexed primitives; sparse accessors; normals (computed, area-weighted, when missing);
+//! `COLOR_0` vertex colours, which multiply the diffuse colour; metallic-roughness factors
+//! through [`material::Material::from_metallic_roughness`] (a primitive without a material gets
+//! kappa's default material, 0.8 grey, rather than glTF's default fully-metallic one, which
+//! maps to no diffuse at all); `KHR_lights_punctual` lights ([`light`] documents the mapping);
+//! perspective cameras. Textures, skins, morph targets, animations and orthographic cameras are
+//! ignored and reported.
+
+pub mod accessor;
+pub mod light;
+pub mod primitive;
+pub mod uri;
+
+use glam::{Mat4, Quat, Vec3};
+use gltf::Document;
+use lighting_math::Light;
+use material::{Camera, Material, MetallicRoughness};
+use std::collections::HashMap;
+use std::path::Path;
+
+use crate::bounds::Aabb;
+use crate::components::{MeshHandle, Transform};
+use crate::error::{ErrorKind, LoadError};
+use primitive::PrimitiveOut;
+
+/// The far plane of a glTF perspective camera without `zfar`.
+pub const DEFAULT_ZFAR: f32 = 1000.0;
+
+/// One drawable primitive.
+#[derive(Clone, Debug)]
+pub struct AssetPrimitive {
+    /// The mesh, shared between the nodes that instance it.
+    pub mesh: MeshHandle,
+    /// Its material.
+    pub material: Material,
+}
+
+/// One node of the default scene.
+#[derive(Clone, Debug)]
+pub struct AssetNode {
+    /// The node's name, or `nodes[i]`.
+    pub name: String,
+    /// The parent, an index into [`GltfAsset::nodes`] (parents come before their children).
+    pub parent: Option<usize>,
+    /// The local transform.
+    pub transform: Transform,
+    /// The primitives of the node's mesh.
+    pub primitives: Vec<AssetPrimitive>,
+    /// A `KHR_lights_punctual` light, in node space.
+    pub light: Option<Light>,
+    /// A perspective camera, in node space (eye at the origin, looking down −Z).
+    pub camera: Option<Camera>,
+}
+
+/// What the loader left out.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct GltfReport {
+    /// Primitives not drawn (points, lines), with the reason.
+    pub skipped_primitives: Vec<String>,
+    /// Features present in the file that kappa ignores (textures, skins, animations, …).
+    pub ignored: Vec<String>,
+}
+
+/// A loaded glTF file: the nodes of its default scene.
+#[derive(Clone, Debug, Default)]
+pub struct GltfAsset {
+    /// Nodes in depth-first order.
+    pub nodes: Vec<AssetNode>,
+    /// What was left out.
+    pub report: GltfReport,
+}
+
+impl GltfAsset {
+    /// The model-to-asset matrix of every node (the product of the transforms up to the root).
+    pub fn global_matrices(&self) -> Vec<Mat4> {
+        let mut out: Vec<Mat4> = Vec::with_capacity(self.nodes.len());
+        for n in &self.nodes {
+            let parent = n.parent.and_then(|p| out.get(p).copied()).unwrap_or(Mat4::IDENTITY);
+            out.push(parent * n.transform.matrix());
+        }
+        out
+    }
+
+    /// The bounding box of every primitive under `root · node transforms`.
+    pub fn bounds(&self, root: Mat4) -> Option<Aabb> {
+        let globals = self.global_matrices();
+        self.nodes
+            .iter()
+            .zip(globals)
+            .flat_map(|(n, g)| n.primitives.iter().filter_map(move |p| p.mesh.bounds()?.transformed(root * g)))
+            .reduce(Aabb::union)
+    }
+
+    /// The number of triangles drawn (over every node, instancing included).
+    pub fn triangle_count(&self) -> usize {
+        self.nodes.iter().flat_map(|n| &n.primitives).map(|p| p.mesh.mesh().triangle_count()).sum()
+    }
+
+    /// The lights, in node space.
+    pub fn lights(&self) -> impl Iterator<Item = &Light> {
+        self.nodes.iter().filter_map(|n| n.light.as_ref())
+    }
+}
+
+/// Loads a `.gltf` or `.glb` file; buffers are resolved relative to its folder.
+pub fn load_gltf(path: &Path) -> Result<GltfAsset, LoadError> {
+    let bytes = std::fs::read(path).map_err(|e| LoadError::new(path, ErrorKind::Io, "", format!("cannot read: {e}")))?;
+    load_gltf_slice(&bytes, path)
+}
+
+/// Loads glTF or GLB bytes; `path` names the file in errors, and its folder is where relative
+/// buffer URIs are looked up.
+pub fn load_gltf_slice(bytes: &[u8], path: &Path) -> Result<GltfAsset, LoadError> {
+    let err = |kind, place: &str, reason: String| LoadError::new(path, kind, place, reason);
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| match e {
+        gltf::Error::Validation(_) => err(ErrorKind::Gltf, "", e.to_string()),
+        _ => err(ErrorKind::Syntax, "", format!("not a glTF or GLB file: {e}")),
+    })?;
+    for ext in gltf.document.extensions_required() {
+        if ext != "KHR_lights_punctual" {
+            return Err(err(ErrorKind::Gltf, "extensionsRequired", format!("extension `{ext}` is not supported")));
+        }
+    }
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let buffers = load_buffers(&gltf.document, gltf.blob.as_deref(), dir).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))?;
+    build_asset(&gltf.document, &buffers).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))
+}
+
+type Fail = (String, String);
+
+fn load_buffers(doc: &Document, blob: Option<&[u8]>, dir: &Path) -> Result<Vec<Vec<u8>>, Fail> {
+    let mut out = Vec::new();
+    for b in doc.buffers() {
+        let place = format!("buffers[{}]", b.index());
+        let mut data = match b.source() {
+            gltf::buffer::Source::Bin => blob.ok_or((place.clone(), "refers to a GLB binary chunk the file lacks".into()))?.to_vec(),
+            gltf::buffer::Source::Uri(uri) => uri::resolve(uri, dir).map_err(|r| (place.clone(), r))?,
+        };
+        if data.len() < b.length() {
+            return Err((place, format!("byteLength is {} but the data has {} bytes", b.length(), data.len())));
+        }
+        data.truncate(b.length());
+        out.push(data);
+    }
+    Ok(out)
+}
+
+fn node_transform(node: &gltf::Node) -> Result<Transform, String> {
+    let t = match node.transform() {
+        gltf::scene::Transform::Decomposed { translation, rotation, scale } => Transform {
+            translation: Vec3::from(translation),
+            rotation: Quat::from_array(rotation).normalize(),
+            scale: Vec3::from(scale),
+        },
+        gltf::scene::Transform::Matrix { matrix } => {
+            let m = Mat4::from_cols_array_2d(&matrix);
+            if !m.is_finite() {
+                return Err("matrix has non-finite values".into());
+            }
+            if m.determinant().abs() < 1e-20 {
+                Transform { translation: m.w_axis.truncate(), rotation: Quat::IDENTITY, scale: Vec3::ZERO }
+            } else {
+                let (scale, rotation, translation) = m.to_scale_rotation_translation();
+                let t = Transform { translation, rotation, scale };
+                if !t.matrix().abs_diff_eq(m, 1e-3 * m.abs().to_cols_array().iter().fold(1.0f32, |a, b| a.max(*b))) {
+                    return Err("matrix is not a translation·rotation·scale (glTF forbids shear)".into());
+                }
+                t
+            }
+        }
+    };
+    if !(t.translation.is_finite() && t.rotation.is_finite() && t.scale.is_finite()) {
+        return Err("transform has non-finite values".into());
+    }
+    Ok(t)
+}
+
+fn material_of(prim: &gltf::Primitive) -> Result<Material, Fail> {
+    let m = prim.material();
+    let Some(index) = m.index() else { return Ok(Material::default()) };
+    let pbr = m.pbr_metallic_roughness();
+    let c = pbr.base_color_factor();
+    let mr = MetallicRoughness {
+        base_color: Vec3::new(c[0], c[1], c[2]),
+        metallic: pbr.metallic_factor(),
+        roughness: pbr.roughness_factor(),
+        emissive: Vec3::from(m.emissive_factor()),
+    };
+    Material::from_metallic_roughness(&mr).map_err(|e| (format!("materials[{index}]"), e.to_string()))
+}
+
+fn camera_of(node: &gltf::Node, report: &mut GltfReport) -> Option<Camera> {
+    let cam = node.camera()?;
+    match cam.projection() {
+        gltf::camera::Projection::Perspective(p) => Some(Camera {
+            eye: Vec3::ZERO,
+            target: Vec3::NEG_Z,
+            up: Vec3::Y,
+            fov_y_deg: p.yfov().to_degrees(),
+            near: p.znear(),
+            far: p.zfar().unwrap_or(DEFAULT_ZFAR),
+        }),
+        gltf::camera::Projection::Orthographic(_) => {
+            report.ignored.push(format!("cameras[{}]: orthographic cameras are not supported", cam.index()));
+            None
+        }
+    }
+}
+
+type PrimCache = HashMap<(usize, usize), Option<AssetPrimitive>>;
+
+fn primitives_of(node: &gltf::Node, buffers: &[Vec<u8>], cache: &mut PrimCache, report: &mut GltfReport) -> Result<Vec<AssetPrimitive>, Fail> {
+    let Some(mesh) = node.mesh() else { return Ok(Vec::new()) };
+    let mut out = Vec::new();
+    for prim in mesh.primitives() {
+        let key = (mesh.index(), prim.index());
+        if !cache.contains_key(&key) {
+            let place = format!("meshes[{}].primitives[{}]", key.0, key.1);
+            let entry = match primitive::read(&prim, buffers, &place).map_err(|r| (place.clone(), r))? {
+                PrimitiveOut::Mesh(m) => Some(AssetPrimitive { mesh: MeshHandle::new(m), material: material_of(&prim)? }),
+                PrimitiveOut::Skipped(why) => {
+                    report.skipped_primitives.push(why);
+                    None
+                }
+            };
+            cache.insert(key, entry);
+        }
+        if let Some(Some(p)) = cache.get(&key) {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+fn note_ignored(doc: &Document, report: &mut GltfReport) {
+    let counts = [
+        ("textures", doc.textures().count()),
+        ("skins", doc.skins().count()),
+        ("animations", doc.animations().count()),
+    ];
+    for (what, n) in counts {
+        if n > 0 {
+            report.ignored.push(format!("{n} {what} (not supported)"));
+        }
+    }
+    if doc.meshes().any(|m| m.primitives().any(|p| p.morph_targets().next().is_some())) {
+        report.ignored.push("morph targets (not supported)".into());
+    }
+}
+
+fn build_asset(doc: &Document, buffers: &[Vec<u8>]) -> Result<GltfAsset, Fail> {
+    let scene = doc.default_scene().or_else(|| doc.scenes().next()).ok_or(("scenes".to_string(), "the file has no scene".to_string()))?;
+    let mut asset = GltfAsset::default();
+    note_ignored(doc, &mut asset.report);
+    let mut seen = vec![false; doc.nodes().count()];
+    let mut cache = PrimCache::new();
+    let mut stack: Vec<(gltf::Node, Option<usize>)> = scene.nodes().map(|n| (n, None)).collect();
+    stack.reverse();
+    while let Some((node, parent)) = stack.pop() {
+        let i = node.index();
+        let place = format!("nodes[{i}]");
+        match seen.get_mut(i) {
+            Some(s) if !*s => *s = true,
+            _ => return Err((place, "is reached twice: the node hierarchy has a cycle or a node with two parents".into())),
+        }
+        let transform = node_transform(&node).map_err(|r| (place.clone(), r))?;
+        let light = match node.light() {
+            Some(l) => Some(light::map(&l).map_err(|r| (format!("KHR_lights_punctual.lights[{}]", l.index()), r))?),
+            None => None,
+        };
+        let camera = camera_of(&node, &mut asset.report);
+        let primitives = primitives_of(&node, buffers, &mut cache, &mut asset.report)?;
+        let name = node.name().map_or_else(|| place.clone(), str::to_string);
+        let me = asset.nodes.len();
+        asset.nodes.push(AssetNode { name, parent, transform, primitives, light, camera });
+        let children: Vec<_> = node.children().collect();
+        stack.extend(children.into_iter().rev().map(|c| (c, Some(me))));
+    }
+    Ok(asset)
+}

@@ -1,0 +1,105 @@
+//! What the lighting system gathered and skipped.
+
+use hecs::Entity;
+use lighting_math::{Light, LightKind};
+use std::fmt;
+
+/// Lights counted by kind.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LightCounts {
+    /// Point lights.
+    pub point: usize,
+    /// Spot lights.
+    pub spot: usize,
+    /// Directional lights.
+    pub directional: usize,
+    /// Ambient lights.
+    pub ambient: usize,
+}
+
+impl LightCounts {
+    /// Counts `lights` by kind.
+    pub fn of(lights: &[Light]) -> LightCounts {
+        let mut c = LightCounts::default();
+        for l in lights {
+            match l.kind {
+                LightKind::Point { .. } => c.point += 1,
+                LightKind::Spot { .. } => c.spot += 1,
+                LightKind::Directional { .. } => c.directional += 1,
+                LightKind::Ambient => c.ambient += 1,
+            }
+        }
+        c
+    }
+
+    /// The number of lights.
+    pub fn total(&self) -> usize {
+        self.point + self.spot + self.directional + self.ambient
+    }
+}
+
+impl fmt::Display for LightCounts {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} ({} point, {} spot, {} directional, {} ambient)",
+            self.total(),
+            self.point,
+            self.spot,
+            self.directional,
+            self.ambient
+        )
+    }
+}
+
+/// An entity the lighting system left out, and why.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Skipped {
+    /// The entity.
+    pub entity: Entity,
+    /// Its [`crate::Name`], or the entity id.
+    pub name: String,
+    /// Why it was left out.
+    pub reason: String,
+}
+
+/// What [`crate::gather_frame`] put into the frame and what it left out.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct GatherReport {
+    /// The camera entity used (`None`: no camera in the world, the default camera was used).
+    pub camera: Option<Entity>,
+    /// Draws in the frame.
+    pub draws: usize,
+    /// Triangles in the frame.
+    pub triangles: usize,
+    /// Lights in the frame, by kind.
+    pub lights: LightCounts,
+    /// Draws outside the view frustum.
+    pub culled_draws: Vec<Skipped>,
+    /// Lights whose range reaches no visible draw.
+    pub dropped_lights: Vec<Skipped>,
+    /// Meshes or lights that are unusable (invalid mesh, invalid light after transformation,
+    /// entity on a parent cycle, empty mesh).
+    pub invalid: Vec<Skipped>,
+}
+
+impl fmt::Display for GatherReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "draws: {}", self.draws)?;
+        writeln!(f, "triangles: {}", self.triangles)?;
+        writeln!(f, "lights: {}", self.lights)?;
+        writeln!(f, "culled draws: {}", self.culled_draws.len())?;
+        for s in &self.culled_draws {
+            writeln!(f, "  {}: {}", s.name, s.reason)?;
+        }
+        writeln!(f, "dropped lights: {}", self.dropped_lights.len())?;
+        for s in &self.dropped_lights {
+            writeln!(f, "  {}: {}", s.name, s.reason)?;
+        }
+        write!(f, "invalid: {}", self.invalid.len())?;
+        for s in &self.invalid {
+            write!(f, "\n  {}: {}", s.name, s.reason)?;
+        }
+        Ok(())
+    }
+}

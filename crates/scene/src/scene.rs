@@ -1,0 +1,230 @@
+//! A loaded scene: the world plus the frame settings, from a scene file or a glTF file.
+
+use glam::{Mat4, Vec3};
+use hecs::World;
+use lighting_math::Light;
+use material::{Camera, Frame};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use crate::bounds::Aabb;
+use crate::components::{ActiveCamera, LightSource, MeshHandle, Name};
+use crate::error::{ErrorKind, LoadError};
+use crate::gather::{build_frame, FrameSettings};
+use crate::gltf::{load_gltf, GltfAsset, GltfReport};
+use crate::report::GatherReport;
+use crate::scene_file::{parse_scene, SceneFile};
+use crate::spawn::{spawn_asset, SpawnOptions};
+use crate::{propagate_transforms, GlobalTransform};
+
+/// Where the camera came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CameraSource {
+    /// The scene file's `[camera]`.
+    SceneFile,
+    /// A perspective camera of a glTF file.
+    Gltf,
+    /// Placed to frame the bounds of every mesh.
+    Framed,
+}
+
+/// What loading found and left out.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LoadReport {
+    /// The file loaded.
+    pub file: PathBuf,
+    /// Each glTF file loaded, with what its loader left out.
+    pub gltf: Vec<(PathBuf, GltfReport)>,
+    /// Where the camera came from.
+    pub camera: CameraSource,
+    /// True when a glTF file without lights got the default lights.
+    pub default_lights_added: bool,
+}
+
+/// A world and the settings to gather and render frames of it.
+pub struct Scene {
+    /// The entities: meshes, lights, cameras.
+    pub world: World,
+    /// Output, lighting options, default shading.
+    pub settings: FrameSettings,
+    /// What loading found.
+    pub report: LoadReport,
+}
+
+/// The default lights of a glTF file that has none: a white directional key light coming from
+/// above, behind the camera's left shoulder, and a dim ambient light.
+pub fn default_lights(camera: &Camera) -> [Light; 2] {
+    let forward = (camera.target - camera.eye).normalize_or(Vec3::NEG_Z);
+    let right = forward.cross(Vec3::Y).normalize_or(Vec3::X);
+    let direction = (forward - 0.6 * right - 0.8 * Vec3::Y).normalize();
+    [Light::directional(direction, Vec3::ONE, 1.0), Light::ambient(Vec3::ONE, 0.15)]
+}
+
+/// A camera with vertical field of view `fov_y_deg` that frames `bounds` (seen from the front,
+/// slightly above and to the right) for an image of aspect `aspect`.
+pub fn frame_bounds(bounds: Aabb, fov_y_deg: f32, aspect: f32) -> Camera {
+    let center = bounds.center();
+    let radius = ((bounds.max - bounds.min).length() * 0.5).max(1e-3);
+    let half_y = (fov_y_deg.to_radians() * 0.5).max(1e-3);
+    let half_x = (half_y.tan() * aspect).atan();
+    let dist = radius / half_y.min(half_x).sin() * 1.05;
+    let eye = center + Vec3::new(0.35, 0.3, 1.0).normalize() * dist;
+    Camera { eye, target: center, up: Vec3::Y, fov_y_deg, near: (dist - radius).max(dist * 1e-3) * 0.9, far: (dist + radius) * 1.1 }
+}
+
+fn world_bounds(world: &mut World) -> Option<Aabb> {
+    propagate_transforms(world);
+    let mut q = world.query::<(&MeshHandle, Option<&GlobalTransform>)>();
+    q.iter()
+        .filter_map(|(h, g)| h.bounds()?.transformed(g.map_or(Mat4::IDENTITY, |g| g.0)))
+        .reduce(Aabb::union)
+}
+
+fn has_camera(world: &World) -> bool {
+    world.query::<&Camera>().iter().next().is_some()
+}
+
+impl Scene {
+    /// An empty world with the default settings.
+    pub fn new() -> Scene {
+        let report = LoadReport { file: PathBuf::new(), gltf: Vec::new(), camera: CameraSource::Framed, default_lights_added: false };
+        Scene { world: World::new(), settings: FrameSettings::default(), report }
+    }
+
+    /// Loads a scene file (`.toml`) or a glTF file (`.gltf`, `.glb`).
+    pub fn load(path: &Path) -> Result<Scene, LoadError> {
+        match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+            Some("toml") => Scene::from_scene_file(path),
+            Some("gltf") | Some("glb") => Scene::from_gltf(path),
+            _ => Err(LoadError::new(path, ErrorKind::Io, "", "expected a .toml scene file or a .gltf/.glb model")),
+        }
+    }
+
+    /// Loads a glTF file: its default scene, its cameras (the first perspective one is used;
+    /// without one, the camera frames the model) and its lights (without any, the
+    /// [`default_lights`] are added).
+    pub fn from_gltf(path: &Path) -> Result<Scene, LoadError> {
+        let asset = load_gltf(path)?;
+        let mut scene = Scene::new();
+        scene.report.file = path.to_path_buf();
+        spawn_asset(&mut scene.world, &asset, Default::default(), &file_stem(path), SpawnOptions::default());
+        scene.report.gltf.push((path.to_path_buf(), asset.report.clone()));
+        scene.finish_camera(None);
+        if asset.lights().next().is_none() {
+            let (cam, _) = scene.camera();
+            for l in default_lights(&cam) {
+                scene.world.spawn((LightSource(l), Name("default light".into())));
+            }
+            scene.report.default_lights_added = true;
+        }
+        Ok(scene)
+    }
+
+    /// Loads a scene file (see [`crate::scene_file`]).
+    pub fn from_scene_file(path: &Path) -> Result<Scene, LoadError> {
+        let text = std::fs::read_to_string(path).map_err(|e| LoadError::new(path, ErrorKind::Io, "", format!("cannot read: {e}")))?;
+        let file = parse_scene(&text, path)?;
+        Scene::from_parsed(&file, path)
+    }
+
+    /// Builds the world of a parsed scene file; `path` names it in errors.
+    pub fn from_parsed(file: &SceneFile, path: &Path) -> Result<Scene, LoadError> {
+        let mut scene = Scene::new();
+        scene.report.file = path.to_path_buf();
+        scene.settings = FrameSettings { output: file.output, lighting: file.lighting, cull_back_faces: file.cull_back_faces, shading: file.shading };
+        for (i, l) in file.lights.iter().enumerate() {
+            scene.world.spawn((LightSource(*l), Name(format!("light[{i}]"))));
+        }
+        let mut cache: HashMap<PathBuf, GltfAsset> = HashMap::new();
+        for (i, obj) in file.objects.iter().enumerate() {
+            let place = format!("object[{i}].mesh");
+            let ext = obj.mesh.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+            if !matches!(ext.as_deref(), Some("gltf") | Some("glb")) {
+                return Err(LoadError::new(path, ErrorKind::Field, place, format!("`{}` is not a .gltf or .glb file", obj.mesh.display())));
+            }
+            if !cache.contains_key(&obj.mesh) {
+                if !obj.mesh.is_file() {
+                    return Err(LoadError::new(path, ErrorKind::Field, place, format!("cannot read `{}`: no such file", obj.mesh.display())));
+                }
+                let asset = load_gltf(&obj.mesh)?;
+                scene.report.gltf.push((obj.mesh.clone(), asset.report.clone()));
+                cache.insert(obj.mesh.clone(), asset);
+            }
+            let Some(asset) = cache.get(&obj.mesh) else { continue };
+            let opts = SpawnOptions { material: obj.material, shading: obj.shading };
+            spawn_asset(&mut scene.world, asset, obj.transform, &format!("object[{i}]"), opts);
+        }
+        scene.finish_camera(file.camera);
+        Ok(scene)
+    }
+
+    fn finish_camera(&mut self, camera: Option<Camera>) {
+        self.report.camera = if let Some(cam) = camera {
+            self.world.spawn((cam, ActiveCamera, Name("camera".into())));
+            CameraSource::SceneFile
+        } else if has_camera(&self.world) {
+            CameraSource::Gltf
+        } else {
+            self.reframe();
+            CameraSource::Framed
+        };
+    }
+
+    /// Places the framing camera again (after the output's aspect ratio changed); does nothing
+    /// when the camera is not [`CameraSource::Framed`].
+    pub fn reframe(&mut self) {
+        if has_camera(&self.world) && self.report.camera != CameraSource::Framed {
+            return;
+        }
+        let framed: Vec<_> = self
+            .world
+            .query::<(hecs::Entity, &Camera, &Name)>()
+            .iter()
+            .filter(|(_, _, n)| n.0 == "framing camera")
+            .map(|(e, ..)| e)
+            .collect();
+        for e in framed {
+            let _ = self.world.despawn(e);
+        }
+        let bounds = world_bounds(&mut self.world).unwrap_or(Aabb { min: Vec3::splat(-1.0), max: Vec3::ONE });
+        let cam = frame_bounds(bounds, 45.0, self.settings.output.aspect());
+        self.world.spawn((cam, ActiveCamera, Name("framing camera".into())));
+    }
+
+    /// Sets the image size, re-framing the camera if it was placed automatically.
+    pub fn set_size(&mut self, width: u32, height: u32) {
+        self.settings.output.width = width.max(1);
+        self.settings.output.height = height.max(1);
+        self.reframe();
+    }
+
+    /// Shades every draw with `mode`: sets the default and removes per-object overrides.
+    pub fn force_shading(&mut self, mode: material::ShadingMode) {
+        self.settings.shading = mode;
+        let with: Vec<hecs::Entity> = self.world.query::<(hecs::Entity, &crate::Shading)>().iter().map(|(e, _)| e).collect();
+        for e in with {
+            let _ = self.world.remove_one::<crate::Shading>(e);
+        }
+    }
+
+    /// The camera the next frame will use, after transform propagation.
+    pub fn camera(&mut self) -> (Camera, Option<hecs::Entity>) {
+        let (frame, report) = self.frame();
+        (frame.camera, report.camera)
+    }
+
+    /// Runs the systems and gathers the frame.
+    pub fn frame(&mut self) -> (Frame, GatherReport) {
+        build_frame(&mut self.world, &self.settings)
+    }
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Scene::new()
+    }
+}
+
+fn file_stem(path: &Path) -> String {
+    path.file_stem().map_or_else(|| "model".to_string(), |s| s.to_string_lossy().into_owned())
+}

@@ -1,0 +1,195 @@
+//! A checked walk over a TOML table: every read names its field, and [`Fields::finish`]
+//! rejects the fields nobody read.
+
+use glam::Vec3;
+use std::path::Path;
+use toml::Value;
+
+use crate::error::{ErrorKind, LoadError};
+
+/// One TOML table being read, with its path in the file (`light[2]`, `object[0].material`).
+pub struct Fields<'a> {
+    table: &'a toml::Table,
+    path: String,
+    file: &'a Path,
+    used: Vec<&'a str>,
+}
+
+fn type_name(v: &Value) -> &'static str {
+    match v {
+        Value::String(_) => "a string",
+        Value::Integer(_) => "an integer",
+        Value::Float(_) => "a float",
+        Value::Boolean(_) => "a boolean",
+        Value::Datetime(_) => "a date",
+        Value::Array(_) => "an array",
+        Value::Table(_) => "a table",
+    }
+}
+
+impl<'a> Fields<'a> {
+    /// Starts reading `table`, found at `path` in `file`.
+    pub fn new(table: &'a toml::Table, path: impl Into<String>, file: &'a Path) -> Fields<'a> {
+        Fields { table, path: path.into(), file, used: Vec::new() }
+    }
+
+    /// The full name of a field of this table.
+    pub fn place(&self, key: &str) -> String {
+        if self.path.is_empty() { key.to_string() } else { format!("{}.{key}", self.path) }
+    }
+
+    /// An error about `key`.
+    pub fn error(&self, key: &str, reason: impl Into<String>) -> LoadError {
+        LoadError::new(self.file, ErrorKind::Field, self.place(key), reason)
+    }
+
+    /// True when the field is present (does not mark it read).
+    pub fn has(&self, key: &str) -> bool {
+        self.table.contains_key(key)
+    }
+
+    fn get(&mut self, key: &'a str) -> Option<&'a Value> {
+        let v = self.table.get(key)?;
+        self.used.push(key);
+        Some(v)
+    }
+
+    fn number(&self, key: &str, v: &Value) -> Result<f32, LoadError> {
+        let x = match v {
+            Value::Integer(i) => *i as f64,
+            Value::Float(f) => *f,
+            other => return Err(self.error(key, format!("expected a number, found {}", type_name(other)))),
+        };
+        let f = x as f32;
+        if !f.is_finite() {
+            return Err(self.error(key, format!("{x} is not a finite number")));
+        }
+        Ok(f)
+    }
+
+    /// A number (integer or float, finite).
+    pub fn f32(&mut self, key: &'a str) -> Result<Option<f32>, LoadError> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(v) => self.number(key, v).map(Some),
+        }
+    }
+
+    /// An array of `N` numbers.
+    pub fn array<const N: usize>(&mut self, key: &'a str) -> Result<Option<[f32; N]>, LoadError> {
+        let Some(v) = self.get(key) else { return Ok(None) };
+        let Value::Array(a) = v else {
+            return Err(self.error(key, format!("expected an array of {N} numbers, found {}", type_name(v))));
+        };
+        if a.len() != N {
+            return Err(self.error(key, format!("expected an array of {N} numbers, found {} elements", a.len())));
+        }
+        let mut out = [0.0; N];
+        for (o, x) in out.iter_mut().zip(a) {
+            *o = self.number(key, x)?;
+        }
+        Ok(Some(out))
+    }
+
+    /// A vector `[x, y, z]`.
+    pub fn vec3(&mut self, key: &'a str) -> Result<Option<Vec3>, LoadError> {
+        Ok(self.array::<3>(key)?.map(Vec3::from))
+    }
+
+    /// A colour `[r, g, b]`, each component ≥ 0.
+    pub fn color(&mut self, key: &'a str) -> Result<Option<Vec3>, LoadError> {
+        let c = self.vec3(key)?;
+        if let Some(c) = c {
+            if c.min_element() < 0.0 {
+                return Err(self.error(key, format!("colour {c} has a negative component")));
+            }
+        }
+        Ok(c)
+    }
+
+    /// A number or `[x, y, z]`.
+    pub fn number_or_vec3(&mut self, key: &'a str) -> Result<Option<Vec3>, LoadError> {
+        match self.table.get(key) {
+            Some(Value::Array(_)) => self.vec3(key),
+            Some(_) => Ok(self.f32(key)?.map(Vec3::splat)),
+            None => Ok(None),
+        }
+    }
+
+    /// A non-negative integer no larger than `max`.
+    pub fn uint(&mut self, key: &'a str, max: u32) -> Result<Option<u32>, LoadError> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(Value::Integer(i)) if (0..=max as i64).contains(i) => Ok(Some(*i as u32)),
+            Some(Value::Integer(i)) => Err(self.error(key, format!("{i} is not in 0..={max}"))),
+            Some(v) => Err(self.error(key, format!("expected an integer, found {}", type_name(v)))),
+        }
+    }
+
+    /// A boolean.
+    pub fn bool(&mut self, key: &'a str) -> Result<Option<bool>, LoadError> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(Value::Boolean(b)) => Ok(Some(*b)),
+            Some(v) => Err(self.error(key, format!("expected true or false, found {}", type_name(v)))),
+        }
+    }
+
+    /// A string.
+    pub fn string(&mut self, key: &'a str) -> Result<Option<&'a str>, LoadError> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(Value::String(s)) => Ok(Some(s)),
+            Some(v) => Err(self.error(key, format!("expected a string, found {}", type_name(v)))),
+        }
+    }
+
+    /// One of `choices` (a string).
+    pub fn choice<T: Copy>(&mut self, key: &'a str, choices: &[(&str, T)]) -> Result<Option<T>, LoadError> {
+        let Some(s) = self.string(key)? else { return Ok(None) };
+        match choices.iter().find(|c| c.0 == s) {
+            Some(c) => Ok(Some(c.1)),
+            None => {
+                let names: Vec<String> = choices.iter().map(|c| format!("\"{}\"", c.0)).collect();
+                Err(self.error(key, format!("\"{s}\" is not one of {}", names.join(", "))))
+            }
+        }
+    }
+
+    /// A sub-table.
+    pub fn table(&mut self, key: &'a str) -> Result<Option<Fields<'a>>, LoadError> {
+        let place = self.place(key);
+        match self.get(key) {
+            None => Ok(None),
+            Some(Value::Table(t)) => Ok(Some(Fields::new(t, place, self.file))),
+            Some(v) => Err(self.error(key, format!("expected a table, found {}", type_name(v)))),
+        }
+    }
+
+    /// An array of tables (`[[light]]`), each named `key[i]`.
+    pub fn tables(&mut self, key: &'a str) -> Result<Vec<Fields<'a>>, LoadError> {
+        let place = self.place(key);
+        match self.get(key) {
+            None => Ok(Vec::new()),
+            Some(Value::Array(a)) => a
+                .iter()
+                .enumerate()
+                .map(|(i, v)| match v {
+                    Value::Table(t) => Ok(Fields::new(t, format!("{place}[{i}]"), self.file)),
+                    other => Err(self.error(key, format!("element {i}: expected a table, found {}", type_name(other)))),
+                })
+                .collect(),
+            Some(v) => Err(self.error(key, format!("expected an array of tables ([[{key}]]), found {}", type_name(v)))),
+        }
+    }
+
+    /// Fails on the first field that was not read: an unknown field.
+    pub fn finish(self) -> Result<(), LoadError> {
+        let mut keys: Vec<&String> = self.table.keys().filter(|k| !self.used.contains(&k.as_str())).collect();
+        keys.sort();
+        match keys.first() {
+            None => Ok(()),
+            Some(k) => Err(self.error(k, "unknown field")),
+        }
+    }
+}

@@ -1,0 +1,9 @@
+//! Scene files (TOML): the format, and its parser.
+//!
+#![doc = include_str!("../../docs/scene-format.md")]
+
+mod fields;
+mod parse;
+
+pub use fields::Fields;
+pub use parse::{euler_deg, parse_scene, ObjectDesc, SceneFile, MAX_IMAGE_SIDE};

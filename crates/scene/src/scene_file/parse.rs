@@ -1,0 +1,297 @@
+//! The sections of a scene file → [`SceneFile`].
+
+use glam::{Quat, Vec3};
+use lighting_math::{Attenuation, Cone, Light, LightKind, LightingOptions, Specular, Viewer};
+use material::{Camera, Encoding, Material, Output, ShadingMode};
+use std::path::{Path, PathBuf};
+
+use super::fields::Fields;
+use crate::components::Transform;
+use crate::error::{ErrorKind, LoadError};
+
+/// The largest image side a scene file may ask for.
+pub const MAX_IMAGE_SIDE: u32 = 16384;
+
+/// One `[[object]]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectDesc {
+    /// The glTF file, resolved relative to the scene file.
+    pub mesh: PathBuf,
+    /// `world = T·R·S·node`.
+    pub transform: Transform,
+    /// The per-object shading mode.
+    pub shading: Option<ShadingMode>,
+    /// `[object.material]`: replaces every primitive's material.
+    pub material: Option<Material>,
+}
+
+/// A parsed, validated scene file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneFile {
+    /// `[camera]`, if present.
+    pub camera: Option<Camera>,
+    /// `[output]`.
+    pub output: Output,
+    /// `[shading]` specular, viewer, two_sided, global_ambient.
+    pub lighting: LightingOptions,
+    /// `[shading].cull_back_faces`.
+    pub cull_back_faces: bool,
+    /// `[shading].mode`.
+    pub shading: ShadingMode,
+    /// `[[light]]`, in world space.
+    pub lights: Vec<Light>,
+    /// `[[object]]`.
+    pub objects: Vec<ObjectDesc>,
+}
+
+const SHADING_MODES: &[(&str, ShadingMode)] =
+    &[("flat", ShadingMode::Flat), ("gouraud", ShadingMode::Gouraud), ("phong", ShadingMode::Phong)];
+
+/// Parses scene-file text; `file` names it in errors and anchors relative mesh paths.
+pub fn parse_scene(text: &str, file: &Path) -> Result<SceneFile, LoadError> {
+    let table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| LoadError::new(file, ErrorKind::Syntax, "", format!("invalid TOML: {}", e.to_string().trim_end())))?;
+    let mut root = Fields::new(&table, "", file);
+    let camera = match root.table("camera")? {
+        Some(t) => Some(camera(t)?),
+        None => None,
+    };
+    let output = match root.table("output")? {
+        Some(t) => output(t)?,
+        None => Output::default(),
+    };
+    let (lighting, cull_back_faces, shading) = match root.table("shading")? {
+        Some(t) => shading(t)?,
+        None => (LightingOptions::default(), false, ShadingMode::Phong),
+    };
+    let lights = root.tables("light")?.into_iter().map(light).collect::<Result<Vec<_>, _>>()?;
+    let dir = file.parent().unwrap_or(Path::new(""));
+    let objects = root.tables("object")?.into_iter().map(|t| object(t, dir)).collect::<Result<Vec<_>, _>>()?;
+    root.finish()?;
+    Ok(SceneFile { camera, output, lighting, cull_back_faces, shading, lights, objects })
+}
+
+fn camera(mut t: Fields) -> Result<Camera, LoadError> {
+    let eye = t.vec3("eye")?.ok_or_else(|| t.error("eye", "required field is missing"))?;
+    let target = t.vec3("target")?.unwrap_or(Vec3::ZERO);
+    let up = t.vec3("up")?.unwrap_or(Vec3::Y);
+    let fov_y_deg = t.f32("fov_y_deg")?.unwrap_or(45.0);
+    let near = t.f32("near")?.unwrap_or(0.1);
+    let far = t.f32("far")?.unwrap_or(100.0);
+    if eye == target {
+        return Err(t.error("target", "equals eye: the view direction is undefined"));
+    }
+    if up == Vec3::ZERO {
+        return Err(t.error("up", "is the zero vector"));
+    }
+    if !(fov_y_deg > 0.0 && fov_y_deg < 180.0) {
+        return Err(t.error("fov_y_deg", format!("{fov_y_deg} is not in (0, 180)")));
+    }
+    if near <= 0.0 {
+        return Err(t.error("near", format!("{near} must be > 0")));
+    }
+    if far <= near {
+        return Err(t.error("far", format!("{far} must be greater than near ({near})")));
+    }
+    t.finish()?;
+    Ok(Camera { eye, target, up, fov_y_deg, near, far })
+}
+
+fn output(mut t: Fields) -> Result<Output, LoadError> {
+    let width = t.uint("width", MAX_IMAGE_SIDE)?.unwrap_or(640);
+    let height = t.uint("height", MAX_IMAGE_SIDE)?.unwrap_or(480);
+    for (k, v) in [("width", width), ("height", height)] {
+        if v == 0 {
+            return Err(t.error(k, "must be at least 1"));
+        }
+    }
+    let background = t.color("background")?.unwrap_or(Vec3::ZERO);
+    let encoding = t.choice("encoding", &[("srgb", Encoding::Srgb), ("linear", Encoding::Linear)])?.unwrap_or_default();
+    t.finish()?;
+    Ok(Output { width, height, background, encoding })
+}
+
+fn shading(mut t: Fields) -> Result<(LightingOptions, bool, ShadingMode), LoadError> {
+    let mode = t.choice("mode", SHADING_MODES)?.unwrap_or(ShadingMode::Phong);
+    let specular = t.choice("specular", &[("phong", Specular::Phong), ("blinn", Specular::Blinn)])?.unwrap_or_default();
+    let viewer = t.choice("viewer", &[("local", Viewer::Local), ("infinite", Viewer::Infinite)])?.unwrap_or_default();
+    let two_sided = t.bool("two_sided")?.unwrap_or(false);
+    let cull = t.bool("cull_back_faces")?.unwrap_or(false);
+    let global_ambient = t.color("global_ambient")?.unwrap_or(Vec3::ZERO);
+    t.finish()?;
+    let opts = LightingOptions { specular, viewer, two_sided, global_ambient, ..LightingOptions::default() };
+    Ok((opts, cull, mode))
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Kind {
+    Point,
+    Spot,
+    Directional,
+    Ambient,
+}
+
+fn not_for(t: &Fields, keys: &[&str], kind: &str) -> Result<(), LoadError> {
+    match keys.iter().find(|k| t.has(k)) {
+        Some(k) => Err(t.error(k, format!("does not apply to {kind} lights"))),
+        None => Ok(()),
+    }
+}
+
+fn light(mut t: Fields) -> Result<Light, LoadError> {
+    let kinds = [("point", Kind::Point), ("spot", Kind::Spot), ("directional", Kind::Directional), ("ambient", Kind::Ambient)];
+    let kind = t.choice("type", &kinds)?.ok_or_else(|| t.error("type", "required field is missing"))?;
+    let kind_name = kinds.iter().find(|k| k.1 == kind).map_or("", |k| k.0);
+    let positional = matches!(kind, Kind::Point | Kind::Spot);
+    if !positional {
+        not_for(&t, &["position", "attenuation", "range"], kind_name)?;
+    }
+    if kind != Kind::Spot {
+        not_for(&t, &["cutoff_deg", "exponent", "inner_deg", "outer_deg"], kind_name)?;
+    }
+    if matches!(kind, Kind::Point | Kind::Ambient) {
+        not_for(&t, &["direction"], kind_name)?;
+    }
+    let geometry = light_geometry(&mut t, kind)?;
+    let color = t.color("color")?.unwrap_or(Vec3::ONE);
+    let intensity = t.f32("intensity")?.unwrap_or(1.0);
+    if intensity < 0.0 {
+        return Err(t.error("intensity", format!("{intensity} must be ≥ 0")));
+    }
+    let c = color * intensity;
+    let (sa, sds) = if kind == Kind::Ambient { (c, Vec3::ZERO) } else { (Vec3::ZERO, c) };
+    let ambient = t.color("ambient")?.unwrap_or(sa);
+    let diffuse = t.color("diffuse")?.unwrap_or(sds);
+    let specular = t.color("specular")?.unwrap_or(sds);
+    let light = Light { kind: geometry, ambient, diffuse, specular };
+    light.validate().map_err(|e| t.error(e.field, e.reason))?;
+    t.finish()?;
+    Ok(light)
+}
+
+fn light_geometry(t: &mut Fields, kind: Kind) -> Result<LightKind, LoadError> {
+    let direction = match t.vec3("direction")? {
+        Some(d) => d.try_normalize().ok_or_else(|| t.error("direction", "is the zero vector"))?,
+        None => Vec3::NEG_Y,
+    };
+    Ok(match kind {
+        Kind::Ambient => LightKind::Ambient,
+        Kind::Directional => LightKind::Directional { direction },
+        Kind::Point | Kind::Spot => {
+            let position = t.vec3("position")?.ok_or_else(|| t.error("position", "required field is missing"))?;
+            let attenuation = attenuation(t)?;
+            if kind == Kind::Point {
+                LightKind::Point { position, attenuation }
+            } else {
+                LightKind::Spot { position, direction, attenuation, cone: cone(t)? }
+            }
+        }
+    })
+}
+
+fn attenuation(t: &mut Fields) -> Result<Attenuation, LoadError> {
+    if t.has("range") && t.has("attenuation") {
+        return Err(t.error("range", "`range` and `attenuation` are exclusive; give one"));
+    }
+    if let Some(range) = t.f32("range")? {
+        if range <= 0.0 {
+            return Err(t.error("range", format!("{range} must be > 0")));
+        }
+        return Ok(Attenuation::Range { range });
+    }
+    let [constant, linear, quadratic] = t.array::<3>("attenuation")?.unwrap_or([1.0, 0.0, 0.0]);
+    Ok(Attenuation::Classic { constant, linear, quadratic })
+}
+
+fn cone(t: &mut Fields) -> Result<Cone, LoadError> {
+    let classic = ["cutoff_deg", "exponent"].into_iter().find(|k| t.has(k));
+    let smooth = ["inner_deg", "outer_deg"].into_iter().find(|k| t.has(k));
+    if let (Some(c), Some(s)) = (classic, smooth) {
+        return Err(t.error(s, format!("the smooth cone (inner_deg/outer_deg) cannot be mixed with the classic `{c}`")));
+    }
+    if smooth.is_some() {
+        let inner_deg = t.f32("inner_deg")?.unwrap_or(0.0);
+        let outer_deg = t.f32("outer_deg")?.unwrap_or(45.0);
+        return Ok(Cone::Smooth { inner_deg, outer_deg });
+    }
+    let cutoff_deg = t.f32("cutoff_deg")?.unwrap_or(45.0);
+    let exponent = t.f32("exponent")?.unwrap_or(0.0);
+    Ok(Cone::Classic { cutoff_deg, exponent })
+}
+
+fn object(mut t: Fields, dir: &Path) -> Result<ObjectDesc, LoadError> {
+    let mesh = t.string("mesh")?.ok_or_else(|| t.error("mesh", "required field is missing"))?;
+    if mesh.is_empty() {
+        return Err(t.error("mesh", "is empty"));
+    }
+    let mesh = dir.join(mesh);
+    let translation = t.vec3("translation")?.unwrap_or(Vec3::ZERO);
+    let rotation = rotation(&mut t)?;
+    let scale = t.number_or_vec3("scale")?.unwrap_or(Vec3::ONE);
+    if scale.min_element().abs() == 0.0 || scale.abs().min_element() == 0.0 {
+        return Err(t.error("scale", format!("{scale} has a zero component")));
+    }
+    let shading = t.choice("shading", SHADING_MODES)?;
+    let material = match t.table("material")? {
+        Some(m) => Some(material(m)?),
+        None => None,
+    };
+    t.finish()?;
+    Ok(ObjectDesc { mesh, transform: Transform { translation, rotation, scale }, shading, material })
+}
+
+/// `rotation` (unit quaternion) or `rotation_deg` (R = Rz·Ry·Rx), exclusive.
+fn rotation(t: &mut Fields) -> Result<Quat, LoadError> {
+    if t.has("rotation") && t.has("rotation_deg") {
+        return Err(t.error("rotation_deg", "`rotation` and `rotation_deg` are exclusive; give one"));
+    }
+    if let Some(q) = t.array::<4>("rotation")? {
+        let q = Quat::from_array(q);
+        if (q.length() - 1.0).abs() > 1e-3 {
+            return Err(t.error("rotation", format!("{q} is not a unit quaternion (length {})", q.length())));
+        }
+        return Ok(q.normalize());
+    }
+    let [x, y, z] = t.array::<3>("rotation_deg")?.unwrap_or([0.0; 3]);
+    Ok(euler_deg(x, y, z))
+}
+
+/// The rotation by `x`, then `y`, then `z` degrees about the world axes: `R = Rz·Ry·Rx`.
+pub fn euler_deg(x: f32, y: f32, z: f32) -> Quat {
+    Quat::from_rotation_z(z.to_radians()) * Quat::from_rotation_y(y.to_radians()) * Quat::from_rotation_x(x.to_radians())
+}
+
+fn material(mut t: Fields) -> Result<Material, LoadError> {
+    let preset = match t.string("preset")? {
+        Some(name) => Some(Material::preset(name).ok_or_else(|| {
+            let names: Vec<&str> = material::preset_names().collect();
+            t.error("preset", format!("\"{name}\" is not a preset; known: {}", names.join(", ")))
+        })?),
+        None => None,
+    };
+    let diffuse = t.color("diffuse")?;
+    let ambient = t.color("ambient")?;
+    let specular = t.color("specular")?;
+    let emissive = t.color("emissive")?;
+    let shininess = t.f32("shininess")?;
+    if let Some(s) = shininess {
+        if s < 0.0 {
+            return Err(t.error("shininess", format!("{s} must be ≥ 0")));
+        }
+    }
+    let base = preset.unwrap_or_default();
+    let d = diffuse.unwrap_or(base.diffuse());
+    // Without a preset, ambient defaults to the diffuse colour, given or not.
+    let a = ambient.unwrap_or(if preset.is_some() { base.ambient() } else { d });
+    let m = Material::new(
+        a,
+        d,
+        specular.unwrap_or(base.specular()),
+        emissive.unwrap_or(base.emissive()),
+        shininess.unwrap_or(base.shininess()),
+    )
+    .map_err(|e| t.error(e.field, e.reason))?;
+    t.finish()?;
+    Ok(m)
+}

@@ -1,0 +1,115 @@
+//! Backends behind one trait, and their selection at run time.
+
+use crate::Error;
+use material::{Frame, Rendered};
+
+/// Something that draws frames.
+pub trait Backend {
+    /// A short name: `cpu` or `wgpu`.
+    fn name(&self) -> &'static str;
+    /// What runs the work: the SIMD level, the GPU adapter.
+    fn description(&self) -> String;
+    /// Draws one frame.
+    fn render(&mut self, frame: &Frame) -> Result<Rendered, Error>;
+}
+
+#[cfg(feature = "cpu")]
+impl Backend for raster_cpu::Renderer {
+    fn name(&self) -> &'static str {
+        "cpu"
+    }
+    fn description(&self) -> String {
+        format!("cpu (raster-cpu, SIMD {:?}, {} threads)", self.simd_level(), rayon_threads())
+    }
+    fn render(&mut self, frame: &Frame) -> Result<Rendered, Error> {
+        Ok(raster_cpu::Renderer::render(self, frame)?)
+    }
+}
+
+#[cfg(feature = "cpu")]
+fn rayon_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+#[cfg(feature = "wgpu")]
+impl Backend for render_wgpu::Renderer {
+    fn name(&self) -> &'static str {
+        "wgpu"
+    }
+    fn description(&self) -> String {
+        format!("wgpu ({})", self.adapter_name())
+    }
+    fn render(&mut self, frame: &Frame) -> Result<Rendered, Error> {
+        Ok(render_wgpu::Renderer::render(self, frame)?)
+    }
+}
+
+/// Which backend to use.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum BackendChoice {
+    /// The software rasterizer.
+    Cpu,
+    /// The GPU; an error when there is no adapter.
+    Wgpu,
+    /// The GPU when an adapter exists and the `wgpu` feature is on, else the CPU.
+    #[default]
+    Auto,
+}
+
+impl std::str::FromStr for BackendChoice {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        match s {
+            "cpu" => Ok(BackendChoice::Cpu),
+            "wgpu" | "gpu" => Ok(BackendChoice::Wgpu),
+            "auto" => Ok(BackendChoice::Auto),
+            _ => Err(Error::Backend(format!("unknown backend `{s}`: expected cpu, wgpu or auto"))),
+        }
+    }
+}
+
+/// The selected backend, and a note when `auto` fell back.
+pub struct Selected {
+    /// The backend.
+    pub backend: Box<dyn Backend>,
+    /// Set when the choice was `auto` and the GPU was not usable: why, and that the CPU is used.
+    pub fallback: Option<String>,
+}
+
+#[cfg(feature = "cpu")]
+fn cpu() -> Result<Selected, Error> {
+    Ok(Selected { backend: Box::new(raster_cpu::Renderer::new()), fallback: None })
+}
+
+#[cfg(not(feature = "cpu"))]
+fn cpu() -> Result<Selected, Error> {
+    Err(Error::Backend("this kappa was built without the cpu backend (enable the `cpu` feature)".into()))
+}
+
+#[cfg(feature = "wgpu")]
+fn wgpu() -> Result<Selected, Error> {
+    let r = render_wgpu::Renderer::new()?;
+    Ok(Selected { backend: Box::new(r), fallback: None })
+}
+
+#[cfg(not(feature = "wgpu"))]
+fn wgpu() -> Result<Selected, Error> {
+    Err(Error::Backend("this kappa was built without the wgpu backend (rebuild with `--features wgpu`)".into()))
+}
+
+/// Creates the backend `choice` asks for.
+pub fn select_backend(choice: BackendChoice) -> Result<Selected, Error> {
+    match choice {
+        BackendChoice::Cpu => cpu(),
+        BackendChoice::Wgpu => wgpu(),
+        BackendChoice::Auto => match wgpu() {
+            Ok(s) => Ok(s),
+            Err(gpu_err) if cfg!(feature = "cpu") => {
+                let mut s = cpu()?;
+                s.fallback = Some(format!("wgpu not used ({gpu_err}); falling back to the cpu backend"));
+                Ok(s)
+            }
+            Err(e) => Err(e),
+        },
+    }
+}
