@@ -64,7 +64,12 @@ fn uv_sphere(segments: u32, rings: u32) -> Mesh {
 
 fn floor() -> Mesh {
     Mesh {
-        positions: vec![Vec3::new(-4.0, 0.0, -4.0), Vec3::new(-4.0, 0.0, 4.0), Vec3::new(4.0, 0.0, 4.0), Vec3::new(4.0, 0.0, -4.0)],
+        positions: vec![
+            Vec3::new(-4.0, 0.0, -4.0),
+            Vec3::new(-4.0, 0.0, 4.0),
+            Vec3::new(4.0, 0.0, 4.0),
+            Vec3::new(4.0, 0.0, -4.0),
+        ],
         normals: vec![Vec3::Y; 4],
         colors: Some(vec![Vec3::new(1.0, 0.6, 0.6), Vec3::new(0.6, 1.0, 0.6), Vec3::new(0.6, 0.6, 1.0), Vec3::ONE]),
         indices: vec![0, 1, 2, 0, 2, 3],
@@ -81,8 +86,18 @@ fn demo_frame(sphere: &Arc<Mesh>, floor: &Arc<Mesh>, width: u32, height: u32, n:
         output: Output { width, height, background: Vec3::new(0.02, 0.02, 0.04), ..Output::default() },
         lights: vec![lamp, Light::ambient(Vec3::ONE, 0.15)],
         draws: vec![
-            Draw { mesh: sphere.clone(), transform: Mat4::from_translation(Vec3::Y), material: gold, shading: ShadingMode::Phong },
-            Draw { mesh: floor.clone(), transform: Mat4::IDENTITY, material: Material::default(), shading: ShadingMode::Gouraud },
+            Draw {
+                mesh: sphere.clone(),
+                transform: Mat4::from_translation(Vec3::Y),
+                material: gold,
+                shading: ShadingMode::Phong,
+            },
+            Draw {
+                mesh: floor.clone(),
+                transform: Mat4::IDENTITY,
+                material: Material::default(),
+                shading: ShadingMode::Gouraud,
+            },
         ],
         ..Frame::default()
     }
@@ -159,10 +174,9 @@ impl ApplicationHandler for Viewer {
                 event_loop.exit()
             }
             WindowEvent::Resized(size) => {
-                if let Some(gpu) = self.gpu.as_mut() {
-                    if let Err(e) = gpu.surface.resize(&gpu.renderer, size.width, size.height) {
-                        self.fail(event_loop, e.to_string());
-                    }
+                let resized = self.gpu.as_mut().map(|gpu| gpu.surface.resize(&gpu.renderer, size.width, size.height));
+                if let Some(Err(e)) = resized {
+                    self.fail(event_loop, e.to_string());
                 }
             }
             WindowEvent::RedrawRequested => self.redraw(event_loop),

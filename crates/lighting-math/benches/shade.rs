@@ -3,6 +3,8 @@
 //!
 //! `cargo bench -p lighting-math --bench shade -- --warm-up-time 1 --measurement-time 3`
 
+#![allow(missing_docs)] // criterion_group! generates undocumented items
+
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use glam::Vec3;
 use lighting_math::{Attenuation, BatchInput, Cone, Eye, Light, Lighting, LightingOptions, SimdLevel, Surface};
@@ -16,7 +18,9 @@ fn lights(n: usize) -> Vec<Light> {
             let f = i as f32;
             let p = Vec3::new((f * 1.7).sin() * 4.0, 3.0 + (f * 0.3).cos(), (f * 2.3).cos() * 4.0);
             match i % 3 {
-                0 => Light::point(p, Vec3::new(1.0, 0.9, 0.8), 4.0).with_attenuation(Attenuation::Range { range: 12.0 }),
+                0 => {
+                    Light::point(p, Vec3::new(1.0, 0.9, 0.8), 4.0).with_attenuation(Attenuation::Range { range: 12.0 })
+                }
                 1 => Light::spot(p, -p, Vec3::ONE, 6.0)
                     .with_attenuation(Attenuation::Classic { constant: 1.0, linear: 0.1, quadratic: 0.02 })
                     .with_cone(Cone::Smooth { inner_deg: 15.0, outer_deg: 35.0 }),
@@ -52,8 +56,10 @@ fn points() -> Points {
 
 fn bench(c: &mut Criterion) {
     let best = SimdLevel::best_available();
-    let levels: Vec<SimdLevel> =
-        [SimdLevel::Scalar, SimdLevel::Avx2, SimdLevel::Avx512].into_iter().filter(|l| l.lanes() <= best.lanes()).collect();
+    let levels: Vec<SimdLevel> = [SimdLevel::Scalar, SimdLevel::Avx2, SimdLevel::Avx512]
+        .into_iter()
+        .filter(|l| l.lanes() <= best.lanes())
+        .collect();
     println!("lighting-math shade bench: best SIMD level on this CPU: {} ({} lanes)", best.name(), best.lanes());
     let pts = points();
     let surface = Surface { specular: Vec3::splat(0.5), shininess: 48.0, ..Surface::default() };
@@ -66,6 +72,7 @@ fn bench(c: &mut Criterion) {
         let lighting = Lighting::new(&lights(n), LightingOptions::default(), eye);
         group.bench_with_input(BenchmarkId::new("shade_f32_per_point", n), &n, |b, _| {
             b.iter(|| {
+                #[allow(clippy::needless_range_loop)] // one index into nine SoA arrays
                 for i in 0..POINTS {
                     let p = Vec3::new(pts.p[0][i], pts.p[1][i], pts.p[2][i]);
                     let nn = Vec3::new(pts.n[0][i], pts.n[1][i], pts.n[2][i]);

@@ -21,17 +21,24 @@
 //!   of `1 − cos` near the highlight's centre: the f32 path keeps narrow highlights accurate.
 //! - **Zero-length or non-finite normal**: no diffuse and no specular; ambient and emissive remain.
 //! - **Unnormalised normal**: normalised first.
-//! - **Tiny, huge and denormal vectors**: every normalisation divides by the largest component
-//!   first ([`V3::robust_normalize`]), so neither squares underflow nor overflow.
+//! - **Tiny, huge and denormal vectors**: every normalisation first scales the vector exactly by
+//!   a power of two that brings its largest component near 1 ([`V3::robust_normalize`]), so
+//!   neither squares underflow nor overflow.
+//! - **Cones**: the classic cone tests `1 − cos θ ≤ 1 − cos cutoff` with `1 − cos θ` computed
+//!   without cancellation, so cutoff 0 lights exactly the points on the axis (in f32 as in f64)
+//!   and cutoff 90 the closed half space (in the light's own plane `spot = 0^exponent`). The
+//!   smooth cone with `inner == outer` has a ramp 0.001 wide in cos θ; at 0° it lights nothing.
 //! - **Unnormalised light directions and eye axis**: normalised (in `f64`) when prepared. A zero
 //!   or non-finite direction, or a non-finite light position, makes the light light nothing
 //!   (all three of its colours count as 0).
 //! - **Negative or NaN σ or cone exponent** (invalid input, rejected by validation): taken as 0.
-//! - **Overflow**: every colour product `l⊗m` and every term saturates at [`f32::MAX`] (in both
+//! - **Overflow**: each term is computed as `m ⊗ Σ att·spot·factor·l` (the material colour
+//!   factored out of the light sum); the sum and the term saturate at [`f32::MAX`] (in both
 //!   precisions, so the reference agrees), and distances at `f32::MAX`: huge finite colours
 //!   give huge finite results, never ∞ and never ∞·0 = NaN. Attenuation never exceeds 10³⁰.
-//! - **A light offset that overflows `f32`** (`|light − point|` beyond 3.4·10³⁸) counts as
-//!   `d = 0` (the vector cannot be represented); scenes are expected to stay far below that.
+//! - **A light offset that overflows `f32`** (a component of `light − point` beyond 3.4·10³⁸):
+//!   the light is out of reach and contributes nothing at that point (its ambient part too).
+//!   An eye offset that overflows counts as the eye at the point.
 
 use crate::light::{Attenuation, Cone, Light, LightKind, MIN_ATTENUATION_DENOMINATOR};
 use crate::options::{LightingOptions, Specular, Viewer};
@@ -263,7 +270,10 @@ pub fn shade_point<S: Real, T: FromScalar<S>>(
         }
         Viewer::Infinite => eye.backward,
     };
-    let mut ambient = sat(V3::from_vec3(options.global_ambient).mul(surface.ambient));
+    // The light sums Σ weight·l (the material colour factored out of each sum, and applied once
+    // at the end): fewer registers and products per light. All terms are ≥ 0, so the sums can
+    // reach ∞ (huge finite colours) but never NaN; `sat` brings them back before the product.
+    let mut ambient = V3::from_vec3(options.global_ambient);
     let mut diffuse = V3::zero();
     let mut specular = V3::zero();
     for light in lights {
@@ -271,22 +281,24 @@ pub fn shade_point<S: Real, T: FromScalar<S>>(
         let lv = |v: V3<S>| V3::new(T::lift(v.x), T::lift(v.y), T::lift(v.z));
         let (l, weight) = match light.kind {
             PreparedKind::Ambient => {
-                ambient = ambient.add(sat(lv(light.ambient).mul(surface.ambient)));
+                ambient = ambient.add(lv(light.ambient));
                 continue;
             }
             PreparedKind::Directional { to_light } => (lv(to_light), T::splat(1.0)),
             PreparedKind::Positional { position: lp, attenuation, spot } => {
-                let (l, d, ok) = lv(lp).sub(position).robust_normalize();
+                let offset = lv(lp).sub(position);
+                let (l, d, ok) = offset.robust_normalize();
                 let l = V3::select(ok, l, n);
                 let d = d.min(T::splat(f32::MAX as f64));
-                (l, attenuate(attenuation, d) * cone(spot, l))
+                let reachable = offset.x.is_finite().and(offset.y.is_finite()).and(offset.z.is_finite());
+                (l, T::select(reachable, attenuate(attenuation, d) * cone(spot, l), zero))
             }
         };
-        ambient = ambient.add(sat(lv(light.ambient).mul(surface.ambient)).scale(weight));
+        ambient = ambient.add(lv(light.ambient).scale(weight));
         let ndl = n.dot(l);
         let lit = ndl.gt(zero).and(n_valid);
         let lambert = T::select(lit, ndl, zero);
-        diffuse = diffuse.add(sat(lv(light.diffuse).mul(surface.diffuse)).scale(weight * lambert));
+        diffuse = diffuse.add(lv(light.diffuse).scale(weight * lambert));
         let u = match options.specular {
             Specular::Blinn => {
                 let (h, _, h_ok) = l.add(e).robust_normalize();
@@ -300,9 +312,15 @@ pub fn shade_point<S: Real, T: FromScalar<S>>(
             }
         };
         let s = T::select(lit, pow_one_minus(u, surface.shininess), zero);
-        specular = specular.add(sat(lv(light.specular).mul(surface.specular)).scale(weight * s));
+        specular = specular.add(lv(light.specular).scale(weight * s));
     }
-    TermsT { ambient: sat(ambient), diffuse: sat(diffuse), specular: sat(specular), emissive: sat(surface.emissive) }
+    let term = |sum: V3<T>, m: V3<T>| sat(sat(sum).mul(m));
+    TermsT {
+        ambient: term(ambient, surface.ambient),
+        diffuse: term(diffuse, surface.diffuse),
+        specular: term(specular, surface.specular),
+        emissive: sat(surface.emissive),
+    }
 }
 
 #[inline(always)]

@@ -8,6 +8,18 @@
 use crate::real::{FromScalar, Mask, Real};
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
+/// An array built lane by lane with a plain loop: inlined into the `#[target_feature]`
+/// kernels, LLVM vectorises it to full width (`core::array::from_fn` may stay an out-of-line
+/// call, compiled without the kernel's features).
+#[inline(always)]
+fn build<T: Copy + Default, const N: usize>(f: impl Fn(usize) -> T) -> [T; N] {
+    let mut r = [T::default(); N];
+    for (i, v) in r.iter_mut().enumerate() {
+        *v = f(i);
+    }
+    r
+}
+
 /// Lane types that load from and store to slices (the SoA batch entry point's I/O).
 pub trait Lanes: Real {
     /// Number of lanes.
@@ -55,30 +67,30 @@ macro_rules! lanes {
             pub const LANES: usize = $n;
             #[inline(always)]
             fn map(self, f: impl Fn(f32) -> f32) -> Self {
-                $name(core::array::from_fn(|i| f(self.0[i])))
+                $name(build(|i| f(self.0[i])))
             }
             #[inline(always)]
             fn zip(self, o: Self, f: impl Fn(f32, f32) -> f32) -> Self {
-                $name(core::array::from_fn(|i| f(self.0[i], o.0[i])))
+                $name(build(|i| f(self.0[i], o.0[i])))
             }
             #[inline(always)]
             fn cmp(self, o: Self, f: impl Fn(f32, f32) -> bool) -> $mask {
-                $mask(core::array::from_fn(|i| if f(self.0[i], o.0[i]) { u32::MAX } else { 0 }))
+                $mask(build(|i| if f(self.0[i], o.0[i]) { u32::MAX } else { 0 }))
             }
             #[inline(always)]
             fn bits(self) -> [u32; $n] {
-                core::array::from_fn(|i| self.0[i].to_bits())
+                build(|i| self.0[i].to_bits())
             }
             #[inline(always)]
             fn from_bits(b: [u32; $n]) -> Self {
-                $name(core::array::from_fn(|i| f32::from_bits(b[i])))
+                $name(build(|i| f32::from_bits(b[i])))
             }
             /// Loads lanes from a slice; missing lanes are filled with `fill`.
             #[inline(always)]
             pub fn load(s: &[f32], fill: f32) -> Self {
                 match s.first_chunk::<$n>() {
                     Some(full) => $name(*full),
-                    None => $name(core::array::from_fn(|i| s.get(i).copied().unwrap_or(fill))),
+                    None => $name(build(|i| s.get(i).copied().unwrap_or(fill))),
                 }
             }
             /// Stores the first `min(LANES, s.len())` lanes into a slice.
@@ -108,10 +120,8 @@ macro_rules! lanes {
             #[inline(always)]
             fn mask_from(s: &[bool]) -> $mask {
                 match s.first_chunk::<$n>() {
-                    Some(full) => $mask(full.map(|b| if b { u32::MAX } else { 0 })),
-                    None => {
-                        $mask(core::array::from_fn(|i| if s.get(i).copied().unwrap_or(false) { u32::MAX } else { 0 }))
-                    }
+                    Some(full) => $mask(build(|i| if full[i] { u32::MAX } else { 0 })),
+                    None => $mask(build(|i| if s.get(i).copied().unwrap_or(false) { u32::MAX } else { 0 })),
                 }
             }
         }
@@ -126,15 +136,15 @@ macro_rules! lanes {
         impl Mask for $mask {
             #[inline(always)]
             fn and(self, o: Self) -> Self {
-                $mask(core::array::from_fn(|i| self.0[i] & o.0[i]))
+                $mask(build(|i| self.0[i] & o.0[i]))
             }
             #[inline(always)]
             fn or(self, o: Self) -> Self {
-                $mask(core::array::from_fn(|i| self.0[i] | o.0[i]))
+                $mask(build(|i| self.0[i] | o.0[i]))
             }
             #[inline(always)]
             fn not(self) -> Self {
-                $mask(core::array::from_fn(|i| !self.0[i]))
+                $mask(build(|i| !self.0[i]))
             }
         }
 
@@ -195,7 +205,10 @@ macro_rules! lanes {
             }
             #[inline(always)]
             fn abs(self) -> Self {
-                Self::from_bits(self.bits().map(|b| b & 0x7fff_ffff))
+                {
+                    let b = self.bits();
+                    Self::from_bits(build(|i| b[i] & 0x7fff_ffff))
+                }
             }
             #[inline(always)]
             fn sqrt(self) -> Self {
@@ -235,12 +248,20 @@ macro_rules! lanes {
             }
             #[inline(always)]
             fn is_finite(self) -> $mask {
-                $mask(self.bits().map(|b| if b & 0x7f80_0000 != 0x7f80_0000 { u32::MAX } else { 0 }))
+                {
+                    let b = self.bits();
+                    $mask(build(|i| if b[i] & 0x7f80_0000 != 0x7f80_0000 { u32::MAX } else { 0 }))
+                }
+            }
+            #[inline(always)]
+            fn pow2_scale(self) -> Self {
+                let b = self.bits();
+                Self::from_bits(build(|i| 254u32.saturating_sub((b[i] >> 23) & 0xff).max(1) << 23))
             }
             #[inline(always)]
             fn select(m: $mask, a: Self, b: Self) -> Self {
                 let (a, b) = (a.bits(), b.bits());
-                Self::from_bits(core::array::from_fn(|i| (a[i] & m.0[i]) | (b[i] & !m.0[i])))
+                Self::from_bits(build(|i| (a[i] & m.0[i]) | (b[i] & !m.0[i])))
             }
         }
 
@@ -252,7 +273,7 @@ macro_rules! lanes {
                 const MAGIC: f32 = 12_582_912.0;
                 let t = self + $name([MAGIC; $n]);
                 let b = t.bits();
-                core::array::from_fn(|i| (b[i] as i32).wrapping_sub(MAGIC.to_bits() as i32))
+                build(|i| (b[i] as i32).wrapping_sub(MAGIC.to_bits() as i32))
             }
         }
 
@@ -264,7 +285,7 @@ macro_rules! lanes {
             let below = x.lt($name::splat(-87.336_55));
             let xc = x.min($name::splat(88.376_26)).max($name::splat(-87.336_55));
             let k = (xc * $name::splat(LOG2E as f64)).round_to_int();
-            let kf = $name(core::array::from_fn(|i| k[i] as f32));
+            let kf = $name(build(|i| k[i] as f32));
             let r = xc - kf * $name::splat(LN2_HI as f64) - kf * $name::splat(LN2_LO as f64);
             let r2 = r * r;
             let mut p = $name::splat(1.987_569_1e-4);
@@ -276,7 +297,7 @@ macro_rules! lanes {
             let e = p * r2 + r + $name::splat(1.0);
             // 2^k assembled from bits; k is in [-126, 127] here, so the product is a normal
             // number or (near the bottom of the range) flushed to zero by `below`.
-            let scale = $name::from_bits(core::array::from_fn(|i| ((k[i] + 127).clamp(1, 254) as u32) << 23));
+            let scale = $name::from_bits(build(|i| ((k[i] + 127).clamp(1, 254) as u32) << 23));
             let r = e * scale;
             $name::select(below, $name::splat(0.0), r)
         }
@@ -285,11 +306,11 @@ macro_rules! lanes {
         fn ln_lanes(u: $name) -> $name {
             // u is a positive normal number here (1 + x for x in [-1, 0], or larger).
             let bits = u.bits();
-            let e: [i32; $n] = core::array::from_fn(|i| ((bits[i] >> 23) & 0xff) as i32 - 126);
-            let mut m = $name::from_bits(core::array::from_fn(|i| (bits[i] & 0x007f_ffff) | 0x3f00_0000));
+            let e: [i32; $n] = build(|i| ((bits[i] >> 23) & 0xff) as i32 - 126);
+            let mut m = $name::from_bits(build(|i| (bits[i] & 0x007f_ffff) | 0x3f00_0000));
             // m in [0.5, 1): move to [sqrt(1/2), sqrt(2)).
             let small = m.lt($name::splat(core::f32::consts::FRAC_1_SQRT_2 as f64));
-            let e: [i32; $n] = core::array::from_fn(|i| e[i] - (small.0[i] & 1) as i32);
+            let e: [i32; $n] = build(|i| e[i] - (small.0[i] & 1) as i32);
             m = $name::select(small, m + m, m) - $name::splat(1.0);
             let z = m * m;
             let mut y = $name::splat(7.037_683_6e-2);
@@ -302,7 +323,7 @@ macro_rules! lanes {
             y = y * m + $name::splat(-2.499_999_4e-1);
             y = y * m + $name::splat(3.333_333e-1);
             y = y * m * z;
-            let ef = $name(core::array::from_fn(|i| e[i] as f32));
+            let ef = $name(build(|i| e[i] as f32));
             y = y + ef * $name::splat(-2.121_944_4e-4);
             y = y - z * $name::splat(0.5);
             let r = m + y + ef * $name::splat(0.693_359_4);

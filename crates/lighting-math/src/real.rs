@@ -68,10 +68,14 @@ pub trait Real:
     fn is_finite(self) -> Self::Mask;
     /// `a` where `m` holds, else `b`.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// A power of two `p` with `self·p` in [1, 4) for finite `self > 0` (denormals included:
+    /// then in [2⁻²³, 1) for f32), built from the exponent bits. Scaling by `p` is exact, so
+    /// it normalises a vector's magnitude without rounding and without a division.
+    fn pow2_scale(self) -> Self;
 }
 
 macro_rules! impl_real_scalar {
-    ($t:ty) => {
+    ($t:ty, $bits:ty, $mant:literal, $max_e:literal) => {
         impl Real for $t {
             type Mask = bool;
             #[inline(always)]
@@ -131,12 +135,17 @@ macro_rules! impl_real_scalar {
             fn select(m: bool, a: Self, b: Self) -> Self {
                 if m { a } else { b }
             }
+            #[inline(always)]
+            fn pow2_scale(self) -> Self {
+                let e = (self.to_bits() >> $mant) & $max_e;
+                <$t>::from_bits(((($max_e - 1) as $bits).saturating_sub(e).max(1)) << $mant)
+            }
         }
     };
 }
 
-impl_real_scalar!(f32);
-impl_real_scalar!(f64);
+impl_real_scalar!(f32, u32, 23, 0xff);
+impl_real_scalar!(f64, u64, 52, 0x7ff);
 
 /// A [`Real`] that can be built from a scalar of precision `S`: the identity for `f32` and
 /// `f64`, a broadcast for SIMD lanes (which take their lights as prepared in `f32`).
@@ -227,8 +236,9 @@ impl<T: Real> V3<T> {
     }
     /// Length and direction, robust to denormal, huge and non-finite input.
     ///
-    /// The vector is first divided by its largest absolute component, so that neither the
-    /// squares of tiny (denormal) components underflow nor those of huge ones overflow.
+    /// The vector is first scaled by a power of two ([`Real::pow2_scale`] of its largest
+    /// absolute component), exactly, so that neither the squares of tiny (denormal) components
+    /// underflow nor those of huge ones overflow. One division (1/length) in all.
     /// Returns `(unit, length, valid)`; where `valid` is false (zero, NaN or infinite input),
     /// `unit` and `length` are zero.
     #[inline(always)]
@@ -237,11 +247,13 @@ impl<T: Real> V3<T> {
         let m = self.x.abs().max(self.y.abs()).max(self.z.abs());
         let finite = self.x.is_finite().and(self.y.is_finite()).and(self.z.is_finite());
         let valid = m.gt(zero).and(finite);
-        let safe_m = T::select(valid, m, T::splat(1.0));
-        let s = V3::new(self.x / safe_m, self.y / safe_m, self.z / safe_m);
+        // An exact power-of-two scaling brings the largest component to [1, 4) (denormals to at
+        // least 2⁻²³): no division, no rounding, and (1/m would overflow for denormal m) safe.
+        let p = T::select(valid, m, T::splat(1.0)).pow2_scale();
+        let s = self.scale(p);
         let l = s.dot(s).sqrt();
         let inv = T::splat(1.0) / l;
         let unit = V3::select(valid, s.scale(inv), V3::zero());
-        (unit, T::select(valid, m * l, zero), valid)
+        (unit, T::select(valid, l / p, zero), valid)
     }
 }

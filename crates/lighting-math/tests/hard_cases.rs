@@ -126,7 +126,8 @@ fn grazing_light_fades_to_zero_smoothly() {
 fn sigma_zero_is_one_wherever_lit() {
     // A single directional light: specular = [N·L > 0]·l_s⊗m_s exactly.
     let light = cases_coloured(Light::directional(Vec3::new(0.3, -1.0, 0.2), Vec3::ONE, 1.0));
-    let lighting = Lighting::new(&[light], LightingOptions::default(), Eye::looking_at(Vec3::new(0.0, 1.0, 3.0), Vec3::ZERO));
+    let lighting =
+        Lighting::new(&[light], LightingOptions::default(), Eye::looking_at(Vec3::new(0.0, 1.0, 3.0), Vec3::ZERO));
     let surface = Surface { specular: Vec3::splat(0.9), shininess: 0.0, ..Surface::default() };
     let l = DVec3::new(0.3, -1.0, 0.2).normalize() * -1.0;
     let mut g = common::Lcg(11);
@@ -318,7 +319,11 @@ fn denormal_inputs() {
 
 #[test]
 fn huge_finite_colours_saturate_instead_of_overflowing() {
-    let light = Light::point(Vec3::ZERO, Vec3::ONE, 1.0).with_colors(Vec3::splat(f32::MAX), Vec3::splat(f32::MAX), Vec3::splat(f32::MAX));
+    let light = Light::point(Vec3::ZERO, Vec3::ONE, 1.0).with_colors(
+        Vec3::splat(f32::MAX),
+        Vec3::splat(f32::MAX),
+        Vec3::splat(f32::MAX),
+    );
     let spot = Light::spot(Vec3::new(0.0, 2.0, 0.0), Vec3::Y, Vec3::splat(f32::MAX), 1.0)
         .with_attenuation(Attenuation::Range { range: 1.0 }); // points away: spot = 0 and att = 0
     let options = LightingOptions { global_ambient: Vec3::splat(f32::MAX), ..LightingOptions::default() };
@@ -378,4 +383,18 @@ fn unnormalised_light_directions_and_eye_axis_are_normalised() {
     let nan_pos = Light::point(Vec3::new(f32::NAN, 0.0, 0.0), Vec3::ONE, 1.0);
     let t = Lighting::new(&[nan_pos], options, unit_eye).shade(Vec3::ZERO, Vec3::Y, false, &surface);
     assert_eq!(t.ambient + t.diffuse + t.specular, Vec3::ZERO);
+}
+
+#[test]
+fn a_light_whose_offset_overflows_is_out_of_reach() {
+    let far = Light::point(Vec3::new(3e38, 0.0, 0.0), Vec3::ONE, 1.0).with_colors(Vec3::ONE, Vec3::ONE, Vec3::ONE);
+    let near = Light::point(Vec3::new(0.0, 1.0, 0.0), Vec3::ONE, 1.0);
+    let lighting = Lighting::new(&[far, near], LightingOptions::default(), Eye::looking_at(Vec3::Y, Vec3::ZERO));
+    let p = Vec3::new(-3e38, 0.0, 0.0);
+    let s = Surface::default();
+    let t = lighting.shade(p, Vec3::X, false, &s);
+    let r = lighting.shade_f64(d(p), DVec3::X, false, &s);
+    // Only the near light reaches the point (grazing, N·L ≈ 0): the far one adds no ambient.
+    assert_eq!(t.ambient, Vec3::ZERO, "{t:?}");
+    assert!(t.is_finite() && r.ambient == DVec3::ZERO);
 }

@@ -68,7 +68,7 @@ fn classic_cone() {
     assert_value(spot(30.0, 2.0), at_angle(20.0), 0.8830222215594891); // cos² 20°
     assert_value(spot(30.0, 2.0), at_angle(31.0), 0.0);
     assert_value(spot(30.0, 0.0), at_angle(29.0), 1.0); // exponent 0: a hard-edged disc
-    assert_value(spot(90.0, 0.5), at_angle(60.0), 0.7071067811865476); // cos(60°)^0.5
+    assert_value(spot(90.0, 0.5), at_angle(60.0), std::f64::consts::FRAC_1_SQRT_2); // cos(60°)^0.5
     assert_value(spot(90.0, 0.0), at_angle(89.0), 1.0);
     assert_value(spot(0.0, 3.0), at_angle(0.0), 1.0); // cutoff 0: the axis itself only
     assert_value(spot(0.0, 3.0), at_angle(0.01), 0.0);
@@ -145,7 +145,8 @@ fn validate_names_the_field() {
         *direction = Vec3::new(0.0, -2.0, 0.0);
     }
     assert_eq!(field(unnormalised), "direction");
-    let classic = |c: f32, l: f32, q: f32| p.with_attenuation(Attenuation::Classic { constant: c, linear: l, quadratic: q });
+    let classic =
+        |c: f32, l: f32, q: f32| p.with_attenuation(Attenuation::Classic { constant: c, linear: l, quadratic: q });
     assert_eq!(field(classic(1.0, 0.0, 0.0)), "ok");
     assert_eq!(field(classic(0.0, 0.0, 1.0)), "ok");
     assert_eq!(field(classic(0.0, 0.0, 0.0)), "attenuation");

@@ -15,19 +15,27 @@ fn precision_table() {
     let mut out = String::new();
     let _ = writeln!(out, "\nf32 scalar path and batch (levels: {}) against the f64 reference", lv.join(", "));
     let _ = writeln!(out, "abs: max |x - ref|; /scale: abs over the case's largest term component;");
-    let _ = writeln!(out, "rel: max |x - ref|/|ref| where |ref| >= 1e-3 scale; tol: fraction of the tolerance used (<= 1 passes)\n");
+    let _ = writeln!(
+        out,
+        "rel: max |x - ref|/|ref| where |ref| >= 1e-3 scale; tol: fraction of the tolerance used (<= 1 passes)\n"
+    );
     let _ = writeln!(
         out,
         "| {:<40} | {:>8} | {:>8} | {:>8} | {:>8} | {:>6} | {:>8} | {:>8} | {:>6} |",
         "case", "scale", "f32 abs", "f32 /scl", "f32 rel", "tol", "bat /scl", "bat rel", "tol"
     );
-    let _ = writeln!(out, "|{:-<42}|{:->10}|{:->10}|{:->10}|{:->10}|{:->8}|{:->10}|{:->10}|{:->8}|", "", "", "", "", "", "", "", "", "");
+    let _ = writeln!(
+        out,
+        "|{:-<42}|{:->10}|{:->10}|{:->10}|{:->10}|{:->8}|{:->10}|{:->10}|{:->8}|",
+        "", "", "", "", "", "", "", "", ""
+    );
     let mut failures = Vec::new();
     for case in cases::all() {
         let m = common::measure(&case);
-        let (b_scl, b_rel, b_tol) = m.batch.iter().fold((0.0f64, 0.0f64, 0.0f64), |(s, r, t), (_, e)| {
-            (s.max(e.abs_scaled), r.max(e.rel), t.max(e.ratio))
-        });
+        let (b_scl, b_rel, b_tol) = m
+            .batch
+            .iter()
+            .fold((0.0f64, 0.0f64, 0.0f64), |(s, r, t), (_, e)| (s.max(e.abs_scaled), r.max(e.rel), t.max(e.ratio)));
         let _ = writeln!(
             out,
             "| {:<40} | {:>8.1e} | {:>8.1e} | {:>8.1e} | {:>8.1e} | {:>6.3} | {:>8.1e} | {:>8.1e} | {:>6.3} |",
@@ -84,13 +92,18 @@ fn reference_matches_direct_formula() {
         let options = LightingOptions { specular: Specular::Blinn, viewer: Viewer::Infinite, ..Default::default() };
         let lighting = Lighting::new(&[light], options, Eye { position: Vec3::ZERO, backward: e.as_vec3() });
         let s = Surface { specular: Vec3::ONE, shininess: sigma, ..Surface::default() };
-        for n in [DVec3::new(0.1, 1.0, 0.05), DVec3::new(0.05, 0.9, 0.06), (l + e).normalize() + DVec3::new(0.0, 0.0, 1e-3)] {
+        for n in
+            [DVec3::new(0.1, 1.0, 0.05), DVec3::new(0.05, 0.9, 0.06), (l + e).normalize() + DVec3::new(0.0, 0.0, 1e-3)]
+        {
             let n32 = n.as_vec3().as_dvec3().normalize();
             let (l32, e32) = (l.as_vec3().as_dvec3().normalize(), e.as_vec3().as_dvec3().normalize());
             let h = (l32 + e32).normalize();
             let expected = n32.dot(h).max(0.0).powf(sigma as f64);
             let got = lighting.shade_f64(n.as_vec3().as_dvec3() * 0.0, n.as_vec3().as_dvec3(), false, &s).specular.x;
-            assert!((got - expected).abs() <= 1e-9 * expected.max(1e-300) + 1e-300, "sigma {sigma}: {got} vs {expected}");
+            assert!(
+                (got - expected).abs() <= 1e-9 * expected.max(1e-300) + 1e-300,
+                "sigma {sigma}: {got} vs {expected}"
+            );
         }
     }
 }

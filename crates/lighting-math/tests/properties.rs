@@ -34,8 +34,7 @@ fn attenuation() -> impl Strategy<Value = Attenuation> {
 fn cone() -> impl Strategy<Value = Cone> {
     prop_oneof![
         (0.0f32..=90.0, 0.0f32..64.0).prop_map(|(cutoff_deg, exponent)| Cone::Classic { cutoff_deg, exponent }),
-        (0.0f32..=90.0, 0.0f32..=90.0)
-            .prop_map(|(a, b)| Cone::Smooth { inner_deg: a.min(b), outer_deg: a.max(b) }),
+        (0.0f32..=90.0, 0.0f32..=90.0).prop_map(|(a, b)| Cone::Smooth { inner_deg: a.min(b), outer_deg: a.max(b) }),
     ]
 }
 
@@ -106,6 +105,28 @@ fn att(light: &Light, p: DVec3) -> f64 {
 /// ambient ≤ g⊗m_a + Σ att·l_a⊗m_a, diffuse ≤ Σ att·l_d⊗m_d, specular ≤ Σ att·l_s⊗m_s
 /// (att at the point's distance; ambient and directional lights have att = 1).
 fn bounds(lights: &[Light], options: &LightingOptions, s: &Surface, p: DVec3) -> [DVec3; 3] {
+    bounds_with(lights, options, s, p, att)
+}
+
+/// The same bounds with 1/d² for the range window (its f32 rounding is absolute, not relative:
+/// near the range, `1 − (d/r)⁴` cancels), for the f32 slack.
+fn window_scale(lights: &[Light], options: &LightingOptions, s: &Surface, p: DVec3) -> [DVec3; 3] {
+    bounds_with(lights, options, s, p, |l, p| match l.kind {
+        LightKind::Point { position, attenuation: Attenuation::Range { .. } }
+        | LightKind::Spot { position, attenuation: Attenuation::Range { .. }, .. } => {
+            1.0 / (position.as_dvec3() - p).length_squared().max(lighting_math::MIN_ATTENUATION_DENOMINATOR)
+        }
+        _ => 0.0,
+    })
+}
+
+fn bounds_with(
+    lights: &[Light],
+    options: &LightingOptions,
+    s: &Surface,
+    p: DVec3,
+    att: impl Fn(&Light, DVec3) -> f64,
+) -> [DVec3; 3] {
     let m = |v: Vec3| v.as_dvec3();
     let mut b = [m(options.global_ambient) * m(s.ambient), DVec3::ZERO, DVec3::ZERO];
     for l in lights {
@@ -135,6 +156,7 @@ proptest! {
             let r = lighting.shade_f64(p.position.as_dvec3(), p.normal.as_dvec3(), p.back, &surface);
             let t = lighting.shade(p.position, p.normal, p.back, &surface);
             let b = bounds(&lights, &options, &surface, p.position.as_dvec3());
+            let w = window_scale(&lights, &options, &surface, p.position.as_dvec3());
             let rs = [r.ambient, r.diffuse, r.specular];
             let ts = [t.ambient, t.diffuse, t.specular];
             for k in 0..3 {
@@ -142,7 +164,8 @@ proptest! {
                 prop_assert!(rs[k].min_element() >= 0.0 && ts[k].min_element() >= 0.0, "term {k}: {r:?} {t:?}");
                 let slack = b[k] * 1e-9 + DVec3::splat(1e-300);
                 prop_assert!(rs[k].cmple(b[k] + slack).all(), "f64 term {k}: {} > bound {}", rs[k], b[k]);
-                let slack32 = b[k] * 1e-5 + DVec3::splat(1e-30);
+                // f32: a relative 1e-5, plus 16 EPS (1e-6) of each range window's 1/d² scale.
+                let slack32 = b[k] * 1e-5 + w[k] * 1e-6 + DVec3::splat(1e-30);
                 prop_assert!(ts[k].as_dvec3().cmple(b[k] + slack32).all(), "f32 term {k}: {} > bound {}", ts[k], b[k]);
             }
             prop_assert_eq!(t.emissive, surface.emissive);

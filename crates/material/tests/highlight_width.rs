@@ -12,7 +12,13 @@ fn specular(model: Specular, sigma: f32, to_light: DVec3, to_eye: DVec3, n: DVec
     let light = Light::directional((-to_light).as_vec3(), Vec3::ONE, 1.0);
     let options = LightingOptions { specular: model, viewer: Viewer::Infinite, ..LightingOptions::default() };
     let lighting = Lighting::new(&[light], options, Eye { position: Vec3::ZERO, backward: to_eye.as_vec3() });
-    let s = Surface { ambient: Vec3::ZERO, diffuse: Vec3::ZERO, specular: Vec3::ONE, shininess: sigma, ..Surface::default() };
+    let s = Surface {
+        ambient: Vec3::ZERO,
+        diffuse: Vec3::ZERO,
+        specular: Vec3::ONE,
+        shininess: sigma,
+        ..Surface::default()
+    };
     lighting.shade_f64(DVec3::ZERO, n, false, &s).specular.x
 }
 
@@ -51,7 +57,8 @@ fn eye_sweep_width(model: Specular, sigma: f32, incidence_deg: f64, in_plane: bo
 #[test]
 fn phong_and_blinn_at_four_times_sigma_have_equal_widths() {
     const TOL: f64 = 0.02;
-    let mut table = String::from("\n| sigma | incidence | phong FWHM | blinn(4 sigma) FWHM | ratio | across-plane ratio |\n");
+    let mut table =
+        String::from("\n| sigma | incidence | phong FWHM | blinn(4 sigma) FWHM | ratio | across-plane ratio |\n");
     for sigma in [8.0f32, 16.0, 32.0, 64.0, 128.0, 256.0, 1000.0] {
         for inc in [0.0, 30.0, 60.0] {
             let p = eye_sweep_width(Specular::Phong, sigma, inc, true);
@@ -62,7 +69,10 @@ fn phong_and_blinn_at_four_times_sigma_have_equal_widths() {
             let ba = eye_sweep_width(Specular::Blinn, blinn_from_phong(sigma), inc, false);
             let across = ba / pa;
             let want = inc.to_radians().cos();
-            assert!((across / want - 1.0).abs() <= TOL + 0.01, "across, sigma {sigma}, incidence {inc}: {across} vs {want}");
+            assert!(
+                (across / want - 1.0).abs() <= TOL + 0.01,
+                "across, sigma {sigma}, incidence {inc}: {across} vs {want}"
+            );
             table += &format!("| {sigma} | {inc} | {p:.5} | {b:.5} | {ratio:.4} | {across:.4} |\n");
         }
     }
@@ -78,12 +88,12 @@ fn phong_and_blinn_at_four_times_sigma_have_equal_widths() {
 /// glTF's GGX lobe D(θ_h)/D(0) = α⁴/(cos²θ_h(α² − 1) + 1)², its FWHM in θ_h found by bisection.
 fn ggx_fwhm(alpha: f64) -> f64 {
     let a2 = alpha * alpha;
-    fwhm(|t| a2 * a2 / (t.cos().powi(2) * (a2 - 1.0) + 1.0).powi(2), 1.5707)
+    fwhm(|t| a2 * a2 / (t.cos().powi(2) * (a2 - 1.0) + 1.0).powi(2), std::f64::consts::FRAC_PI_2 - 1e-4)
 }
 
 /// The Beckmann lobe exp(−tan²θ/α²)/cos⁴θ, normalised to 1 at θ = 0.
 fn beckmann_fwhm(alpha: f64) -> f64 {
-    fwhm(|t| (-(t.tan() / alpha).powi(2)).exp() / t.cos().powi(4), 1.5707)
+    fwhm(|t| (-(t.tan() / alpha).powi(2)).exp() / t.cos().powi(4), std::f64::consts::FRAC_PI_2 - 1e-4)
 }
 
 /// The Blinn lobe (N·H)^σ of lighting-math, measured by turning the normal away from H.
@@ -98,7 +108,8 @@ fn blinn_fwhm(sigma: f32) -> f64 {
 /// 0.05..0.9; the Beckmann-matched `2/α² − 2` is printed beside it for comparison.
 #[test]
 fn roughness_mapping_matches_the_ggx_lobe_width() {
-    let mut table = String::from("\n| roughness | sigma | blinn FWHM | GGX FWHM | ratio | Beckmann FWHM | 2/a^2-2 blinn FWHM |\n");
+    let mut table =
+        String::from("\n| roughness | sigma | blinn FWHM | GGX FWHM | ratio | Beckmann FWHM | 2/a^2-2 blinn FWHM |\n");
     for r in [0.05f32, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9] {
         let alpha = (r as f64).powi(2);
         let sigma = blinn_shininess_from_roughness(r);
@@ -118,7 +129,7 @@ fn roughness_mapping_is_monotone_and_bounded() {
     for i in 0..=1000 {
         let r = i as f32 / 1000.0;
         let s = blinn_shininess_from_roughness(r);
-        assert!(s.is_finite() && s >= 0.0 && s <= material::mapping::MAX_MAPPED_SHININESS, "{r}: {s}");
+        assert!((0.0..=material::mapping::MAX_MAPPED_SHININESS).contains(&s), "{r}: {s}");
         assert!(s <= last, "not decreasing at {r}: {s} > {last}");
         last = s;
     }

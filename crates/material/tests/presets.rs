@@ -5,9 +5,30 @@ use glam::Vec3;
 use material::{Material, preset_names};
 
 const REQUIRED: [&str; 24] = [
-    "brass", "bronze", "chrome", "copper", "gold", "silver", "emerald", "jade", "obsidian", "pearl", "ruby",
-    "turquoise", "black_plastic", "cyan_plastic", "green_plastic", "red_plastic", "white_plastic",
-    "yellow_plastic", "black_rubber", "cyan_rubber", "green_rubber", "red_rubber", "white_rubber", "yellow_rubber",
+    "brass",
+    "bronze",
+    "chrome",
+    "copper",
+    "gold",
+    "silver",
+    "emerald",
+    "jade",
+    "obsidian",
+    "pearl",
+    "ruby",
+    "turquoise",
+    "black_plastic",
+    "cyan_plastic",
+    "green_plastic",
+    "red_plastic",
+    "white_plastic",
+    "yellow_plastic",
+    "black_rubber",
+    "cyan_rubber",
+    "green_rubber",
+    "red_rubber",
+    "white_rubber",
+    "yellow_rubber",
 ];
 
 #[test]
@@ -39,7 +60,13 @@ fn values_match_the_published_table() {
         assert_eq!(m.specular(), Vec3::from(s), "{name} specular");
         assert_eq!(m.shininess(), frac * 128.0, "{name} shininess");
     };
-    check("brass", [0.329412, 0.223529, 0.027451], [0.780392, 0.568627, 0.113725], [0.992157, 0.941176, 0.807843], 0.21794872);
+    check(
+        "brass",
+        [0.329412, 0.223529, 0.027451],
+        [0.780392, 0.568627, 0.113725],
+        [0.992157, 0.941176, 0.807843],
+        0.21794872,
+    );
     check("gold", [0.24725, 0.1995, 0.0745], [0.75164, 0.60648, 0.22648], [0.628281, 0.555802, 0.366065], 0.4);
     check("chrome", [0.25; 3], [0.4; 3], [0.774597; 3], 0.6);
     check("emerald", [0.0215, 0.1745, 0.0215], [0.07568, 0.61424, 0.07568], [0.633, 0.727811, 0.633], 0.6);

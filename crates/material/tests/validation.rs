@@ -58,12 +58,16 @@ fn with_methods_validate_and_replace_one_field() {
     assert_eq!(err(m.with_specular(Vec3::splat(f32::NAN))).field, "specular");
     // The default is the scene-file default.
     assert_eq!(*m.surface(), Surface::default());
-    assert_eq!((m.diffuse(), m.ambient(), m.specular(), m.shininess()), (Vec3::splat(0.8), Vec3::splat(0.8), Vec3::ZERO, 32.0));
+    assert_eq!(
+        (m.diffuse(), m.ambient(), m.specular(), m.shininess()),
+        (Vec3::splat(0.8), Vec3::splat(0.8), Vec3::ZERO, 32.0)
+    );
 }
 
 #[test]
 fn the_first_invalid_field_is_reported() {
-    let s = Surface { ambient: Vec3::splat(-1.0), diffuse: Vec3::splat(f32::NAN), shininess: -2.0, ..Surface::default() };
+    let s =
+        Surface { ambient: Vec3::splat(-1.0), diffuse: Vec3::splat(f32::NAN), shininess: -2.0, ..Surface::default() };
     assert_eq!(err(Material::from_surface(s)).field, "ambient");
     let s = Surface { diffuse: Vec3::splat(f32::NAN), shininess: -2.0, ..Surface::default() };
     assert_eq!(err(Material::from_surface(s)).field, "diffuse");

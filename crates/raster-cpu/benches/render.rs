@@ -8,7 +8,7 @@
 //!
 //! `cargo bench -p raster-cpu --bench render -- --measurement-time 2 --warm-up-time 1`
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, criterion_main};
 use glam::{Mat4, Vec3};
 use lighting_math::{Attenuation, Light, SimdLevel};
 use material::{Camera, Draw, Frame, Material, Output, ShadingMode};
@@ -36,7 +36,8 @@ fn lights(n: usize) -> Vec<Light> {
 
 fn frame(mode: ShadingMode, n_lights: usize) -> Frame {
     let mesh = Arc::new(shapes::uv_sphere(0.8, 24, 12));
-    let material = Material::new(Vec3::splat(0.1), Vec3::new(0.8, 0.5, 0.3), Vec3::splat(0.5), Vec3::ZERO, 32.0).unwrap();
+    let material =
+        Material::new(Vec3::splat(0.1), Vec3::new(0.8, 0.5, 0.3), Vec3::splat(0.5), Vec3::ZERO, 32.0).unwrap();
     let mut draws: Vec<Draw> = (0..12)
         .map(|i| Draw {
             mesh: mesh.clone(),
@@ -72,13 +73,20 @@ fn levels() -> Vec<SimdLevel> {
 
 fn bench(c: &mut Criterion) {
     let level = SimdLevel::detect();
-    println!("raster-cpu bench: SIMD level {} ({} lanes), {} threads", level.name(), level.lanes(), rayon::current_num_threads());
+    println!(
+        "raster-cpu bench: SIMD level {} ({} lanes), {} threads",
+        level.name(),
+        level.lanes(),
+        rayon::current_num_threads()
+    );
     let mut renderer = Renderer::with_simd(level);
     let mut g = c.benchmark_group(format!("render-1080p-{}", level.name()));
     for mode in MODES {
         for n in LIGHTS {
             let f = frame(mode, n);
-            g.bench_function(format!("{}/{}-lights", mode.name(), n), |b| b.iter(|| black_box(renderer.render(&f).unwrap())));
+            g.bench_function(format!("{}/{}-lights", mode.name(), n), |b| {
+                b.iter(|| black_box(renderer.render(&f).unwrap()))
+            });
         }
     }
     g.finish();
@@ -106,7 +114,10 @@ fn median_time(r: &mut Renderer, f: &Frame, n: usize) -> f64 {
 
 fn summary(_: &mut Criterion) {
     println!("\nsummary (median of 15 frames, 1920x1080):");
-    println!("{:<8} {:>7} {:>7} {:>9} {:>11} {:>14} {:>10}", "mode", "lights", "simd", "ms/frame", "ns/px-light", "Mtriangles/s", "visible px");
+    println!(
+        "{:<8} {:>7} {:>7} {:>9} {:>11} {:>14} {:>10}",
+        "mode", "lights", "simd", "ms/frame", "ns/px-light", "Mtriangles/s", "visible px"
+    );
     let mut rows = Vec::new();
     for mode in MODES {
         for n in LIGHTS {
@@ -135,5 +146,8 @@ fn summary(_: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench, summary);
-criterion_main!(benches);
+// `criterion_group!` defines an undocumented `pub fn`: keep it in a private module.
+mod groups {
+    criterion::criterion_group!(benches, super::bench, super::summary);
+}
+criterion_main!(groups::benches);

@@ -1,3 +1,5 @@
+//! Renders the benchmark scene in a loop and prints each frame time (for profilers):
+//! `cargo run --release -p raster-cpu --example prof -- phong 8 20`
 use glam::{Mat4, Vec3};
 use lighting_math::{Attenuation, Light};
 use material::{Camera, Draw, Frame, Material, Output, ShadingMode};
@@ -20,7 +22,8 @@ fn lights(n: usize) -> Vec<Light> {
 
 fn frame(mode: ShadingMode, n_lights: usize) -> Frame {
     let mesh = Arc::new(shapes::uv_sphere(0.8, 24, 12));
-    let material = Material::new(Vec3::splat(0.1), Vec3::new(0.8, 0.5, 0.3), Vec3::splat(0.5), Vec3::ZERO, 32.0).unwrap();
+    let material =
+        Material::new(Vec3::splat(0.1), Vec3::new(0.8, 0.5, 0.3), Vec3::splat(0.5), Vec3::ZERO, 32.0).unwrap();
     let mut draws: Vec<Draw> = (0..12)
         .map(|i| Draw {
             mesh: mesh.clone(),
@@ -56,9 +59,11 @@ fn main() {
     let iters: usize = args[3].parse().unwrap();
     let f = frame(mode, n);
     let mut r = Renderer::new();
+    let mut img = r.render(&f).unwrap();
     for _ in 0..iters {
         let s = Instant::now();
-        std::hint::black_box(r.render(&f).unwrap());
-        eprintln!("{:.2} ms", s.elapsed().as_secs_f64() * 1e3);
+        r.render_into(&f, &mut img).unwrap();
+        std::hint::black_box(&img);
+        eprintln!("{:.2} ms {:?}", s.elapsed().as_secs_f64() * 1e3, r.last_stats());
     }
 }

@@ -57,7 +57,14 @@ pub(crate) struct ClipVolume {
 impl ClipVolume {
     /// Signed distances of `p` to the six planes (≥ 0 inside).
     fn distances(&self, p: DVec4) -> [f64; 6] {
-        [p.z, p.w - p.z, self.guard_x * p.w - p.x, self.guard_x * p.w + p.x, self.guard_y * p.w - p.y, self.guard_y * p.w + p.y]
+        [
+            p.z,
+            p.w - p.z,
+            self.guard_x * p.w - p.x,
+            self.guard_x * p.w + p.x,
+            self.guard_y * p.w - p.y,
+            self.guard_y * p.w + p.y,
+        ]
     }
 
     /// Outcode: bit k set when outside plane k.
@@ -67,6 +74,8 @@ impl ClipVolume {
 }
 
 /// What clipping made of a triangle.
+// The polygon lives on the stack for the moment it is used; boxing it would allocate per cut.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Clipped {
     /// Entirely inside: no new vertices.

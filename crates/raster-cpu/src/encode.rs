@@ -5,25 +5,28 @@
 //! bit patterns of [0, 1], using `Encoding::encode` itself). The bit patterns of [0, 1] are then
 //! split into buckets by their top bits; a bucket spans less than 0.8 % of its values, narrower
 //! than the spacing of two sRGB codes, so it holds at most one threshold: a value's code is the
-//! bucket's first code, plus one past the bucket's threshold. Buckets that would hold more
-//! (none, with the standard transfer function) fall back to a binary search.
+//! bucket's first code, plus one past the bucket's threshold. Should a bucket hold more (none
+//! does with the standard transfer function, which a test checks), every value is encoded by
+//! binary search among the thresholds instead.
 
 use material::Encoding;
 use std::sync::OnceLock;
 
 /// Bits dropped from an `f32` bit pattern to get its bucket.
 const BUCKET_SHIFT: u32 = 16;
-/// Number of buckets covering the bit patterns of [0, 1].
-const BUCKETS: usize = (0x3f80_0000 >> BUCKET_SHIFT) + 1;
+/// Number of buckets: a power of two covering the bit patterns of [0, 1] (up to 0x3f80_0000).
+const BUCKETS: usize = 1 << 14;
 
 /// The sRGB tables: per-code thresholds and per-bucket first code and split.
 struct Tables {
     /// `thresholds[k]`: the smallest `f32` in [0, 1] that encodes to at least `k + 1`.
     thresholds: [f32; 255],
     /// The code of the bucket's first value.
-    base: Vec<u8>,
-    /// The bucket's threshold (`INFINITY`: none; NaN: more than one, search).
-    split: Vec<f32>,
+    base: Box<[u8; BUCKETS]>,
+    /// The bucket's threshold (`INFINITY`: none).
+    split: Box<[f32; BUCKETS]>,
+    /// Every bucket holds at most one threshold (else `base`/`split` are not used).
+    exact: bool,
 }
 
 fn tables() -> &'static Tables {
@@ -38,20 +41,21 @@ fn tables() -> &'static Tables {
             }
             f32::from_bits(lo)
         });
-        let mut base = vec![0u8; BUCKETS];
-        let mut split = vec![f32::INFINITY; BUCKETS];
-        for b in 0..BUCKETS {
+        let mut base = Box::new([0u8; BUCKETS]);
+        let mut split = Box::new([f32::INFINITY; BUCKETS]);
+        let mut exact = true;
+        for b in 0..=(1.0f32.to_bits() >> BUCKET_SHIFT) as usize {
             let first = f32::from_bits((b as u32) << BUCKET_SHIFT);
             let last = f32::from_bits((((b as u32 + 1) << BUCKET_SHIFT) - 1).min(1.0f32.to_bits()));
             let inside: Vec<f32> = thresholds.iter().copied().filter(|t| *t > first && *t <= last).collect();
             base[b] = thresholds.partition_point(|t| *t <= first) as u8;
-            split[b] = match inside.as_slice() {
-                [] => f32::INFINITY,
-                [t] => *t,
-                _ => f32::NAN,
-            };
+            match inside.as_slice() {
+                [] => {}
+                [t] => split[b] = *t,
+                _ => exact = false,
+            }
         }
-        Tables { thresholds, base, split }
+        Tables { thresholds, base, split, exact }
     })
 }
 
@@ -75,21 +79,20 @@ impl Encoder {
     }
 
     /// One channel, exactly as `Encoding::encode` does it.
+    // Not `clamp`: that keeps NaN, which must encode as 0 (`max` drops it).
+    #[allow(clippy::manual_clamp)]
     #[inline(always)]
     pub fn channel(&self, linear: f32) -> u8 {
-        let c = if linear.is_nan() { 0.0 } else { linear.clamp(0.0, 1.0) };
+        // `max` returns the other operand for NaN: NaN encodes as 0, as `Encoding::encode` does.
+        let c = linear.max(0.0).min(1.0);
         match self.encoding {
             Encoding::Linear => (c * 255.0 + 0.5) as u8,
-            Encoding::Srgb => {
-                // +0.0 normalises −0.0, whose sign bit would leave the table.
-                let b = ((c + 0.0).to_bits() >> BUCKET_SHIFT) as usize;
-                let (base, split) = (self.srgb.base[b], self.srgb.split[b]);
-                if split.is_nan() {
-                    self.srgb.thresholds.partition_point(|t| *t <= c) as u8
-                } else {
-                    base + (c >= split) as u8
-                }
+            Encoding::Srgb if self.srgb.exact => {
+                // +0.0 turns −0.0 into +0.0, whose bucket is 0.
+                let b = ((c + 0.0).to_bits() >> BUCKET_SHIFT) as usize & (BUCKETS - 1);
+                self.srgb.base[b] + (c >= self.srgb.split[b]) as u8
             }
+            Encoding::Srgb => self.srgb.thresholds.partition_point(|t| *t <= c) as u8,
         }
     }
 
@@ -97,6 +100,23 @@ impl Encoder {
     #[inline(always)]
     pub fn pixel(&self, c: [f32; 3]) -> [u8; 4] {
         [self.channel(c[0]), self.channel(c[1]), self.channel(c[2]), 255]
+    }
+
+    /// Encodes a row of pixels into RGBA8 (`out.len() == 4 * linear.len()`). Runs of equal
+    /// colours (background, flat triangles) are encoded once.
+    pub fn row(&self, linear: &[[f32; 3]], out: &mut [u8]) {
+        let mut last: Option<([f32; 3], [u8; 4])> = None;
+        for (c, o) in linear.iter().zip(out.chunks_exact_mut(4)) {
+            let px = match last {
+                Some((l, px)) if l == *c => px,
+                _ => {
+                    let px = self.pixel(*c);
+                    last = Some((*c, px));
+                    px
+                }
+            };
+            o.copy_from_slice(&px);
+        }
     }
 }
 
@@ -118,7 +138,15 @@ mod tests {
             for v in values {
                 assert_eq!(e.channel(v), encoding.encode(v), "{encoding:?} {v:e}");
             }
-            assert!(tables().split.iter().all(|s| !s.is_nan()), "a bucket holds two thresholds");
+            assert!(tables().exact, "a bucket holds two thresholds");
+            let row = [[0.5, 0.25, 0.0], [0.5, 0.25, 0.0], [f32::NAN, 2.0, 1e-3], [0.5, 0.25, 0.0]];
+            let mut out = [0u8; 16];
+            e.row(&row, &mut out);
+            let expect: Vec<u8> = row
+                .iter()
+                .flat_map(|c| [encoding.encode(c[0]), encoding.encode(c[1]), encoding.encode(c[2]), 255])
+                .collect();
+            assert_eq!(out.as_slice(), expect.as_slice());
         }
     }
 }

@@ -88,6 +88,9 @@ pub struct RenderStats {
     pub triangles_rasterized: usize,
     /// Pixels covered by some triangle (each shaded once).
     pub pixels_visible: usize,
+    /// Light evaluations of the per-pixel (Phong) path: for each tile, its per-pixel-shaded
+    /// pixels times the lights left after range culling.
+    pub pixel_lights: usize,
 }
 
 /// The software rasterizer. Holds the SIMD level and the buffers reused from frame to frame;
@@ -114,7 +117,8 @@ impl Renderer {
 
     /// A renderer on `level` (lowered to what the CPU supports when shading).
     pub fn with_simd(level: SimdLevel) -> Renderer {
-        let level = if level.lanes() > SimdLevel::best_available().lanes() { SimdLevel::best_available() } else { level };
+        let level =
+            if level.lanes() > SimdLevel::best_available().lanes() { SimdLevel::best_available() } else { level };
         Renderer { level, buffers: Buffers::default(), stats: RenderStats::default() }
     }
 
@@ -126,9 +130,16 @@ impl Renderer {
     /// Renders `frame`. Fails only on an unusable output size or camera; malformed meshes are
     /// skipped (see [`RenderStats::draws_skipped`]).
     pub fn render(&mut self, frame: &Frame) -> Result<Rendered, RasterError> {
-        let (image, stats) = pipeline::render_frame(frame, Precision::Fast(self.level), &mut self.buffers)?;
-        self.stats = stats;
+        let mut image = empty_image();
+        self.render_into(frame, &mut image)?;
         Ok(image)
+    }
+
+    /// Renders `frame` into `image`, reusing its buffers (an animation loop's way to skip
+    /// allocating and clearing 40 MB per 1080p frame). Every field of `image` is overwritten.
+    pub fn render_into(&mut self, frame: &Frame, image: &mut Rendered) -> Result<(), RasterError> {
+        self.stats = pipeline::render_frame(frame, Precision::Fast(self.level), &mut self.buffers, image)?;
+        Ok(())
     }
 
     /// Counts from the last successful [`Renderer::render`].
@@ -141,5 +152,11 @@ impl Renderer {
 /// and [`lighting_math::Lighting::shade_f64`] everywhere (no light culling): the reference the
 /// fast path is measured against.
 pub fn render_reference(frame: &Frame) -> Result<Rendered, RasterError> {
-    pipeline::render_frame(frame, Precision::Reference, &mut Buffers::default()).map(|(image, _)| image)
+    let mut image = empty_image();
+    pipeline::render_frame(frame, Precision::Reference, &mut Buffers::default(), &mut image)?;
+    Ok(image)
+}
+
+fn empty_image() -> Rendered {
+    Rendered { width: 0, height: 0, rgba8: Vec::new(), linear: Vec::new(), depth: Vec::new() }
 }

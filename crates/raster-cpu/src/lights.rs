@@ -34,8 +34,10 @@ mod tests {
 
     #[test]
     fn culls_only_out_of_range_lights() {
-        let near = Light::point(Vec3::new(0.0, 2.0, 0.0), Vec3::ONE, 1.0).with_attenuation(Attenuation::Range { range: 2.5 });
-        let far = Light::point(Vec3::new(10.0, 0.0, 0.0), Vec3::ONE, 1.0).with_attenuation(Attenuation::Range { range: 3.0 });
+        let near =
+            Light::point(Vec3::new(0.0, 2.0, 0.0), Vec3::ONE, 1.0).with_attenuation(Attenuation::Range { range: 2.5 });
+        let far =
+            Light::point(Vec3::new(10.0, 0.0, 0.0), Vec3::ONE, 1.0).with_attenuation(Attenuation::Range { range: 3.0 });
         let unbounded = Light::point(Vec3::new(100.0, 0.0, 0.0), Vec3::ONE, 1.0);
         let sun = Light::directional(Vec3::NEG_Y, Vec3::ONE, 1.0);
         let kept = cull(&[near, far, unbounded, sun], Vec3::splat(-1.0), Vec3::splat(1.0)).unwrap();

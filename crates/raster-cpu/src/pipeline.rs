@@ -7,7 +7,7 @@ use crate::encode::Encoder;
 use crate::precision::Precision;
 use crate::raster::resolve;
 use crate::setup::{DrawInfo, SetupCtx, setup_draw};
-use crate::shade::{NONE, Scratch, ShadeCtx, shade_tile};
+use crate::shade::{NONE, Scratch, ShadeCtx, TileCounts, shade_tile};
 use crate::tile::{Grid, TILE, split_rows};
 use crate::tri::Tri;
 use crate::vertex::transform_draw;
@@ -77,34 +77,52 @@ pub(crate) fn geometry(frame: &Frame, precision: Precision, buf: &mut Buffers, s
         precision,
     };
     buf.tris.clear();
-    buf.draws.clear();
-    for draw in &frame.draws {
-        if draw.mesh.validate().is_err() {
-            stats.draws_skipped += 1;
-            continue;
-        }
-        let info = DrawInfo {
-            index: buf.draws.len() as u32,
+    // One entry per frame draw (those of skipped draws are never referenced).
+    buf.draws = frame
+        .draws
+        .iter()
+        .enumerate()
+        .map(|(i, draw)| DrawInfo {
+            index: i as u32,
             surface: *draw.material.surface(),
             mode: draw.shading,
             mirrored: draw.mirrored(),
             has_tint: draw.mesh.colors.is_some(),
-        };
-        stats.triangles_in += draw.mesh.triangle_count();
-        let dv = transform_draw(draw, view_proj, &lighting, precision);
-        setup_draw(&ctx, &info, &draw.mesh.indices, &dv, &mut buf.tris);
-        buf.draws.push(info);
+        })
+        .collect();
+    let valid: Vec<bool> = frame.draws.iter().map(|d| d.mesh.validate().is_ok()).collect();
+    stats.draws_skipped = valid.iter().filter(|v| !**v).count();
+    stats.triangles_in =
+        frame.draws.iter().zip(&valid).filter(|(_, v)| **v).map(|(d, _)| d.mesh.triangle_count()).sum();
+    // Draws in parallel (and vertices and triangles within each), kept in submission order.
+    let per_draw: Vec<Vec<Tri>> = frame
+        .draws
+        .par_iter()
+        .zip(&buf.draws)
+        .zip(&valid)
+        .map(|((draw, info), ok)| {
+            let mut tris = Vec::new();
+            if *ok {
+                let dv = transform_draw(draw, view_proj, &lighting, precision);
+                setup_draw(&ctx, info, &draw.mesh.indices, &dv, &mut tris);
+            }
+            tris
+        })
+        .collect();
+    for t in per_draw {
+        buf.tris.extend(t);
     }
     stats.triangles_rasterized = buf.tris.len();
     lighting
 }
 
-/// Renders `frame`.
+/// Renders `frame` into `out`, reusing its allocations (every pixel is overwritten).
 pub(crate) fn render_frame(
     frame: &Frame,
     precision: Precision,
     buf: &mut Buffers,
-) -> Result<(Rendered, RenderStats), RasterError> {
+    out: &mut Rendered,
+) -> Result<RenderStats, RasterError> {
     check_output(&frame.output)?;
     check_camera(&frame.camera)?;
     let mut stats = RenderStats::default();
@@ -113,9 +131,12 @@ pub(crate) fn render_frame(
     let grid = Grid::new(w, h);
     buf.bins.fill(&buf.tris, &grid);
     let n = w as usize * h as usize;
-    let mut linear = vec![[0.0f32; 3]; n];
-    let mut depth = vec![1.0f32; n];
-    let mut rgba8 = vec![0u8; 4 * n];
+    out.width = w;
+    out.height = h;
+    out.linear.resize(n, [0.0; 3]);
+    out.depth.resize(n, 1.0);
+    out.rgba8.resize(4 * n, 0);
+    let Rendered { linear, depth, rgba8, .. } = out;
     let ctx = ShadeCtx {
         tris: &buf.tris,
         draws: &buf.draws,
@@ -124,15 +145,15 @@ pub(crate) fn render_frame(
         background: frame.output.background,
     };
     let encoder = Encoder::new(frame.output.encoding);
-    let jobs: Vec<_> = split_rows(&mut linear, &grid, 1)
+    let jobs: Vec<_> = split_rows(linear, &grid, 1)
         .into_iter()
-        .zip(split_rows(&mut depth, &grid, 1))
-        .zip(split_rows(&mut rgba8, &grid, 4))
+        .zip(split_rows(depth, &grid, 1))
+        .zip(split_rows(rgba8, &grid, 4))
         .enumerate()
         .map(|(i, ((l, d), c))| (i, l, d, c))
         .collect();
     let bins = &buf.bins.bins;
-    stats.pixels_visible = jobs
+    let counts = jobs
         .into_par_iter()
         .map_init(Scratch::default, |scratch, (i, mut lin, mut dep, mut rgba)| {
             let rect = grid.rect(i);
@@ -141,17 +162,22 @@ pub(crate) fn render_frame(
             for &t in &bins[i] {
                 resolve(&ctx.tris[t as usize], t, &rect, &mut z, &mut ids);
             }
-            let visible = shade_tile(&ctx, &rect, &ids, &mut lin, scratch);
+            let counts = shade_tile(&ctx, &rect, &ids, &mut lin, scratch);
             for (ly, ((l, d), c)) in lin.iter().zip(dep.iter_mut()).zip(rgba.iter_mut()).enumerate() {
-                d.copy_from_slice(&z[ly * TILE..ly * TILE + d.len()]);
-                for (px, out) in l.iter().zip(c.chunks_exact_mut(4)) {
-                    out.copy_from_slice(&encoder.pixel(*px));
+                for (d, z) in d.iter_mut().zip(&z[ly * TILE..]) {
+                    *d = z.clamp(0.0, 1.0);
                 }
+                encoder.row(l, c);
             }
-            visible
+            counts
         })
-        .sum();
-    Ok((Rendered { width: w, height: h, rgba8, linear, depth }, stats))
+        .reduce(TileCounts::default, |a, b| TileCounts {
+            visible: a.visible + b.visible,
+            pixel_lights: a.pixel_lights + b.pixel_lights,
+        });
+    stats.pixels_visible = counts.visible;
+    stats.pixel_lights = counts.pixel_lights;
+    Ok(stats)
 }
 
 /// Counts, per pixel, the triangles covering its centre (no depth test), through the same

@@ -22,9 +22,9 @@ pub(crate) fn for_each_span(tri: &Tri, rect: &TileRect, mut span: impl FnMut(i64
             // Need v + a·i ≥ 0 for i = px − x0.
             let v = e.at(x0, py) + e.bias;
             if e.a > 0 {
-                lo = lo.max(x0 - v.div_euclid(e.a));
+                lo = lo.max(x0 - floor_div(v, e.a));
             } else if e.a < 0 {
-                hi = hi.min(x0 + v.div_euclid(-e.a));
+                hi = hi.min(x0 + floor_div(v, -e.a));
             } else if v < 0 {
                 hi = lo - 1;
             }
@@ -35,7 +35,25 @@ pub(crate) fn for_each_span(tri: &Tri, rect: &TileRect, mut span: impl FnMut(i64
     }
 }
 
+/// ⌊v / a⌋ for a > 0, exactly: the truncated `f64` quotient (|v|, a < 2⁵³, so it is within one
+/// of the result) corrected with integer products — much cheaper than a 64-bit division.
+#[inline(always)]
+pub(crate) fn floor_div(v: i64, a: i64) -> i64 {
+    let mut q = (v as f64 / a as f64) as i64;
+    while a * q > v {
+        q -= 1;
+    }
+    while a * (q + 1) <= v {
+        q += 1;
+    }
+    q
+}
+
 /// Depth-tests `tri` (index `id`) into the tile's depth and triangle-id buffers (test: less).
+///
+/// Depth is not clamped here: at covered pixel centres the plane is a convex combination of
+/// the (clipped, in [0, 1]) vertex depths, so it leaves [0, 1] by rounding at most; the output
+/// is clamped when written.
 pub(crate) fn resolve(tri: &Tri, id: u32, rect: &TileRect, depth: &mut [f32], ids: &mut [u32]) {
     let p = tri.depth;
     let dz = p.dzdx as f32;
@@ -46,11 +64,27 @@ pub(crate) fn resolve(tri: &Tri, id: u32, rect: &TileRect, depth: &mut [f32], id
         let n = (hi - lo + 1) as usize;
         let (d, t) = (&mut depth[start..start + n], &mut ids[start..start + n]);
         for (k, (d, t)) in d.iter_mut().zip(t.iter_mut()).enumerate() {
-            let z = (z0 + dz * k as f32).clamp(0.0, 1.0);
+            let z = z0 + dz * k as f32;
             if z < *d {
                 *d = z;
                 *t = id;
             }
         }
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::floor_div;
+
+    #[test]
+    fn floor_div_is_exact() {
+        let big = 1i64 << 50;
+        for v in [-big - 7, -big, -1_000_001, -257, -256, -255, -1, 0, 1, 255, 256, 257, 999_999_937, big - 1, big + 3]
+        {
+            for a in [1, 2, 3, 255, 256, 257, 65_536, 1 << 20, (1 << 33) + 5, big / 3] {
+                assert_eq!(floor_div(v, a), v.div_euclid(a), "{v} / {a}");
+            }
+        }
+    }
 }

@@ -64,6 +64,8 @@ pub(crate) struct Tri {
     pub depth: DepthPlane,
     /// 1/w of each vertex (perspective-correct interpolation).
     pub inv_w: [f64; 3],
+    /// `inv_w` in `f32`, for the fast path.
+    pub inv_w_f32: [f32; 3],
     /// World-space positions.
     pub world: [Vec3; 3],
     /// World-space normals.
@@ -74,6 +76,10 @@ pub(crate) struct Tri {
     pub color: [DVec3; 3],
     /// Flat: the triangle's colour.
     pub flat: DVec3,
+    /// `color` in `f32`, for the fast path.
+    pub color_f32: [Vec3; 3],
+    /// `flat` in `f32`, for the fast path.
+    pub flat_f32: [f32; 3],
     /// Index of the frame's draw.
     pub draw: u32,
     /// The draw's shading mode.
@@ -93,7 +99,7 @@ impl Tri {
     #[inline(always)]
     pub fn bary_f32(&self, px: i64, py: i64) -> [f32; 3] {
         let e = self.weights(px, py);
-        let b = [0, 1, 2].map(|k| e[k] as f32 * self.inv_w[k] as f32);
+        let b = [0, 1, 2].map(|k| e[k] as f32 * self.inv_w_f32[k]);
         let s = 1.0 / (b[0] + b[1] + b[2]);
         b.map(|v| v * s)
     }

@@ -43,12 +43,7 @@ impl DrawVertices {
 }
 
 /// Transforms every vertex of `draw` (whose mesh is valid) and lights it when Gouraud-shaded.
-pub(crate) fn transform_draw(
-    draw: &Draw,
-    view_proj: Mat4,
-    lighting: &Lighting,
-    precision: Precision,
-) -> DrawVertices {
+pub(crate) fn transform_draw(draw: &Draw, view_proj: Mat4, lighting: &Lighting, precision: Precision) -> DrawVertices {
     let mesh = &*draw.mesh;
     let model_to_clip = view_proj * draw.transform;
     let normal_matrix: Mat3 = draw.normal_matrix();

@@ -21,7 +21,12 @@ fn agreement(a: &Rendered, b: &Rendered) -> (f64, f64) {
         .zip(&b.linear)
         .filter(|(x, y)| (0..3).all(|c| (x[c].clamp(0.0, 1.0) - y[c].clamp(0.0, 1.0)).abs() <= 1.0 / 255.0))
         .count();
-    let enc = a.rgba8.chunks_exact(4).zip(b.rgba8.chunks_exact(4)).filter(|(x, y)| (0..4).all(|c| x[c].abs_diff(y[c]) <= 1)).count();
+    let enc = a
+        .rgba8
+        .chunks_exact(4)
+        .zip(b.rgba8.chunks_exact(4))
+        .filter(|(x, y)| (0..4).all(|c| x[c].abs_diff(y[c]) <= 1))
+        .count();
     (lin as f64 / n as f64, enc as f64 / n as f64)
 }
 
@@ -37,7 +42,13 @@ fn check(name: &str, frame: &Frame) {
         let fast = Renderer::with_simd(level).render(frame).unwrap();
         let (lin, enc) = agreement(&fast, &reference);
         eprintln!("{name} {}: {:.4} % linear, {:.4} % 8-bit within 1/255", level.name(), lin * 100.0, enc * 100.0);
-        assert!(lin >= 0.999 && enc >= 0.999, "{name} on {}: {:.4} % (linear), {:.4} % (8-bit) within 1/255", level.name(), lin * 100.0, enc * 100.0);
+        assert!(
+            lin >= 0.999 && enc >= 0.999,
+            "{name} on {}: {:.4} % (linear), {:.4} % (8-bit) within 1/255",
+            level.name(),
+            lin * 100.0,
+            enc * 100.0
+        );
     }
 }
 

@@ -187,9 +187,20 @@ fn sub_pixel_and_sliver_triangles() {
 #[test]
 fn near_plane_clipping() {
     let mut f = empty_frame(W, H);
-    f.camera = Camera { eye: Vec3::new(0.0, 1.0, 0.0), target: Vec3::new(0.0, 1.0, -1.0), near: 0.1, far: 100.0, ..Camera::default() };
+    f.camera = Camera {
+        eye: Vec3::new(0.0, 1.0, 0.0),
+        target: Vec3::new(0.0, 1.0, -1.0),
+        near: 0.1,
+        far: 100.0,
+        ..Camera::default()
+    };
     let floor = Mesh {
-        positions: vec![Vec3::new(-60.0, 0.0, -60.0), Vec3::new(-60.0, 0.0, 60.0), Vec3::new(60.0, 0.0, 60.0), Vec3::new(60.0, 0.0, -60.0)],
+        positions: vec![
+            Vec3::new(-60.0, 0.0, -60.0),
+            Vec3::new(-60.0, 0.0, 60.0),
+            Vec3::new(60.0, 0.0, 60.0),
+            Vec3::new(60.0, 0.0, -60.0),
+        ],
         normals: vec![Vec3::Y; 4],
         colors: None,
         indices: vec![0, 1, 2, 0, 2, 3],
@@ -214,14 +225,23 @@ fn near_plane_clipping() {
                 assert_eq!(cov[i], 1, "below the horizon ({x}, {y})");
                 let c = proj * hit.extend(1.0);
                 let expect = c.z / c.w;
-                assert!((img.depth[i] as f64 - expect).abs() < 2e-5, "depth at ({x}, {y}): {} vs {expect}", img.depth[i]);
+                assert!(
+                    (img.depth[i] as f64 - expect).abs() < 2e-5,
+                    "depth at ({x}, {y}): {} vs {expect}",
+                    img.depth[i]
+                );
             }
         }
     }
     // Wholly behind the camera (and one triangle spanning from behind to beside it).
     let mut f2 = f.clone();
     let behind = Mesh {
-        positions: vec![Vec3::new(-1.0, 0.0, 5.0), Vec3::new(1.0, 0.0, 5.0), Vec3::new(0.0, 2.0, 5.0), Vec3::new(3.0, 1.0, 0.05)],
+        positions: vec![
+            Vec3::new(-1.0, 0.0, 5.0),
+            Vec3::new(1.0, 0.0, 5.0),
+            Vec3::new(0.0, 2.0, 5.0),
+            Vec3::new(3.0, 1.0, 0.05),
+        ],
         normals: vec![Vec3::Z; 4],
         colors: None,
         indices: vec![0, 1, 2, 0, 3, 1],

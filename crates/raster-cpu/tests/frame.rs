@@ -40,7 +40,14 @@ fn invalid_meshes_are_skipped_and_bad_triangles_dropped() {
     f.draws.push(draw(short, Mat4::IDENTITY, Material::default(), ShadingMode::Gouraud));
     // Non-finite and degenerate triangles.
     let weird = Mesh {
-        positions: vec![Vec3::new(f32::NAN, 0.0, 0.0), Vec3::ONE, Vec3::Y, Vec3::splat(f32::INFINITY), Vec3::X, Vec3::X * 2.0],
+        positions: vec![
+            Vec3::new(f32::NAN, 0.0, 0.0),
+            Vec3::ONE,
+            Vec3::Y,
+            Vec3::splat(f32::INFINITY),
+            Vec3::X,
+            Vec3::X * 2.0,
+        ],
         normals: vec![Vec3::Z, Vec3::new(f32::NAN, 0.0, 0.0), Vec3::ZERO, Vec3::Z, Vec3::Z, Vec3::Z],
         colors: None,
         indices: vec![0, 1, 2, 3, 4, 5, 1, 4, 5, 4, 4, 4, 2, 2, 1],
@@ -49,7 +56,12 @@ fn invalid_meshes_are_skipped_and_bad_triangles_dropped() {
         f.draws.push(draw(weird.clone(), Mat4::IDENTITY, Material::default(), mode));
     }
     f.draws.push(draw(shapes::cube(1.0), Mat4::from_scale(Vec3::ZERO), Material::default(), ShadingMode::Phong));
-    f.draws.push(draw(shapes::cube(1.0), Mat4::from_scale(Vec3::splat(f32::NAN)), Material::default(), ShadingMode::Gouraud));
+    f.draws.push(draw(
+        shapes::cube(1.0),
+        Mat4::from_scale(Vec3::splat(f32::NAN)),
+        Material::default(),
+        ShadingMode::Gouraud,
+    ));
     let mut r = Renderer::new();
     let img = r.render(&f).unwrap();
     assert_eq!(r.last_stats().draws_skipped, 2);
@@ -63,13 +75,17 @@ fn invalid_meshes_are_skipped_and_bad_triangles_dropped() {
 #[test]
 fn depth_test_is_less_and_order_independent() {
     let f = empty_frame(32, 32);
-    let near = screen_mesh(&f, &[[(0.0, 0.0), (0.0, 32.0), (32.0, 32.0)], [(0.0, 0.0), (32.0, 32.0), (32.0, 0.0)]], 0.3);
+    let near =
+        screen_mesh(&f, &[[(0.0, 0.0), (0.0, 32.0), (32.0, 32.0)], [(0.0, 0.0), (32.0, 32.0), (32.0, 0.0)]], 0.3);
     let far = screen_mesh(&f, &[[(0.0, 0.0), (0.0, 32.0), (32.0, 32.0)], [(0.0, 0.0), (32.0, 32.0), (32.0, 0.0)]], 0.6);
     let red = Material::new(Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, Vec3::X, 1.0).unwrap();
     let green = Material::new(Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, Vec3::Y, 1.0).unwrap();
     for order in [[0, 1], [1, 0]] {
         let mut g = f.clone();
-        let d = [draw(near.clone(), Mat4::IDENTITY, red, ShadingMode::Flat), draw(far.clone(), Mat4::IDENTITY, green, ShadingMode::Phong)];
+        let d = [
+            draw(near.clone(), Mat4::IDENTITY, red, ShadingMode::Flat),
+            draw(far.clone(), Mat4::IDENTITY, green, ShadingMode::Phong),
+        ];
         g.draws = order.iter().map(|&i| d[i].clone()).collect();
         let img = Renderer::new().render(&g).unwrap();
         assert!(img.linear.iter().all(|c| *c == [1.0, 0.0, 0.0]), "order {order:?}");
@@ -77,7 +93,10 @@ fn depth_test_is_less_and_order_independent() {
     }
     // Equal depth: the first draw wins (the test is strict).
     let mut g = f.clone();
-    g.draws = vec![draw(near.clone(), Mat4::IDENTITY, green, ShadingMode::Flat), draw(near, Mat4::IDENTITY, red, ShadingMode::Gouraud)];
+    g.draws = vec![
+        draw(near.clone(), Mat4::IDENTITY, green, ShadingMode::Flat),
+        draw(near, Mat4::IDENTITY, red, ShadingMode::Gouraud),
+    ];
     let img = Renderer::new().render(&g).unwrap();
     assert!(img.linear.iter().all(|c| *c == [0.0, 1.0, 0.0]));
 }
@@ -108,5 +127,56 @@ fn stats_and_reuse() {
     // A smaller frame in between must not leave anything behind.
     r.render(&scene(17, 9, ShadingMode::Flat, light("point"))).unwrap();
     assert_eq!(r.render(&big).unwrap(), first);
+    // Rendering into an image of another size and content gives the same image.
+    let mut reused = r.render(&scene(33, 200, ShadingMode::Phong, light("mixed"))).unwrap();
+    r.render_into(&big, &mut reused).unwrap();
+    assert_eq!(reused, first);
     assert_eq!(r.simd_level(), Renderer::new().simd_level());
+}
+
+/// A mirrored transform keeps its front faces (drawn under culling) and its flat face normal
+/// (lit like the unmirrored mesh): a symmetric plane looks the same either way.
+#[test]
+fn mirrored_draws_keep_front_faces_and_normals() {
+    let mut f = empty_frame(48, 32);
+    f.camera.eye = Vec3::new(0.0, 3.0, 2.0);
+    f.camera.target = Vec3::ZERO;
+    f.cull_back_faces = true;
+    f.lights.push(lighting_math::Light::directional(Vec3::new(0.3, -1.0, -0.2), Vec3::ONE, 0.8));
+    for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+        let colours = |transform: Mat4| {
+            let mut g = f.clone();
+            g.draws.push(draw(shapes::plane(2.0, 1), transform, Material::default(), mode));
+            let img = Renderer::new().render(&g).unwrap();
+            let centre = img.linear[(16 * 48 + 24) as usize];
+            (img.depth.iter().filter(|&&d| d < 1.0).count(), centre)
+        };
+        let (n, plain) = colours(Mat4::IDENTITY);
+        let (m, mirrored) = colours(Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)));
+        assert!(n > 100, "{mode:?}: the plane is visible");
+        assert!(n.abs_diff(m) <= 48, "{mode:?}: the mirrored plane was culled ({n} vs {m} pixels)");
+        for c in 0..3 {
+            assert!((plain[c] - mirrored[c]).abs() < 1e-3, "{mode:?}: {plain:?} vs {mirrored:?}");
+        }
+        assert!(plain[0] > 0.5, "{mode:?}: lit from the front ({plain:?})");
+    }
+}
+
+/// Tiles run in parallel, yet the image does not depend on the number of threads.
+#[test]
+fn deterministic_across_thread_counts() {
+    for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+        let f = scene(200, 150, mode, light("mixed"));
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap()
+            .install(|| Renderer::new().render(&f).unwrap());
+        let three = rayon::ThreadPoolBuilder::new()
+            .num_threads(3)
+            .build()
+            .unwrap()
+            .install(|| Renderer::new().render(&f).unwrap());
+        assert_eq!(one, three, "{mode:?}");
+    }
 }

@@ -60,10 +60,20 @@ fn two_sided_and_culling() {
                 .copied()
                 .collect();
             bowl.indices = keep;
-            frame.draws[0] = draw(bowl, Mat4::from_translation(Vec3::new(-0.9, 0.9, 0.0)) * Mat4::from_rotation_x(1.0), shiny(Vec3::new(0.9, 0.8, 0.2)), mode);
+            frame.draws[0] = draw(
+                bowl,
+                Mat4::from_translation(Vec3::new(-0.9, 0.9, 0.0)) * Mat4::from_rotation_x(1.0),
+                shiny(Vec3::new(0.9, 0.8, 0.2)),
+                mode,
+            );
             frame.lighting.two_sided = two_sided;
             frame.cull_back_faces = cull;
-            let name = format!("{}-bowl{}{}", mode.name(), if two_sided { "-two-sided" } else { "" }, if cull { "-culled" } else { "" });
+            let name = format!(
+                "{}-bowl{}{}",
+                mode.name(),
+                if two_sided { "-two-sided" } else { "" },
+                if cull { "-culled" } else { "" }
+            );
             check_golden(&name, &r.render(&frame).unwrap());
         }
     }
@@ -78,7 +88,9 @@ fn vertex_colors_and_mirroring() {
         let mut sphere = shapes::uv_sphere(0.9, 32, 16);
         sphere.colors = Some(sphere.positions.iter().map(|p| (*p / 0.9 + Vec3::ONE) * 0.5).collect());
         frame.draws[0] = draw(sphere, Mat4::from_translation(Vec3::new(-0.9, 0.9, 0.0)), shiny(Vec3::ONE), mode);
-        let mirror = Mat4::from_translation(Vec3::new(1.1, 0.6, 0.3)) * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)) * Mat4::from_rotation_y(0.6);
+        let mirror = Mat4::from_translation(Vec3::new(1.1, 0.6, 0.3))
+            * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0))
+            * Mat4::from_rotation_y(0.6);
         frame.draws[1].transform = mirror;
         frame.cull_back_faces = true;
         frame.lights.push(Light::point(Vec3::new(-2.0, 1.0, 2.5), Vec3::new(0.4, 0.4, 1.0), 1.0));

@@ -1,5 +1,8 @@
 //! `Renderer::render` (headless, with read-back) per shading mode and light count.
 
+// criterion_group! defines an undocumented public function.
+#![allow(missing_docs)]
+
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use glam::{Mat4, Vec3};
 use lighting_math::{Attenuation, Light};

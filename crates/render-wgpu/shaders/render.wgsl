@@ -1,10 +1,13 @@
 // The render pipelines: vertex pulling from storage buffers, three shading modes.
 // lighting.wgsl is concatenated in front of this file.
 //
+// Gouraud and Phong draws are indexed (vertex_index is the mesh vertex, so the GPU's vertex
+// cache shades each vertex about once); flat draws are not (vertex_index / 3 is the triangle).
+//
 // Conventions (the same as raster-cpu): world positions are `model · p`, normals
 // `normalize_or_zero(normal_matrix · n)`; clip positions `(view_proj · model) · p`, computed on
-// the CPU as one matrix. Mirrored draws swap the second and third corner of every triangle, so
-// they keep their front faces. Flat triangles are lit once, with the face normal
+// the CPU as one matrix. Mirrored draws use a pipeline with clockwise front faces, so they keep
+// their front faces. Flat triangles are lit once, with the face normal
 // cross(p1 − p0, p2 − p0) of their world-space corners (in the mesh's winding, negated for
 // mirrored draws) at the centroid (p0 + p1 + p2)/3, with the mean vertex colour; all three
 // vertices compute that same colour and it is interpolated `flat` (no provoking vertex matters).
@@ -51,12 +54,6 @@ struct Corner {
     world: vec3<f32>,
     normal: vec3<f32>,
     tint: vec3<f32>,
-}
-
-// The mesh index of corner `c` (0..3) of triangle `tri`, with the winding swapped when mirrored.
-fn corner_index(tri: u32, c: u32) -> u32 {
-    let k = select(c, (3u - c) % 3u, draw.mirrored != 0u);
-    return indices[tri * 3u + k];
 }
 
 fn fetch(i: u32) -> Corner {
@@ -125,7 +122,7 @@ fn vs_flat(@builtin(vertex_index) vi: u32) -> FlatOut {
     if frame.shading.two_sided != 0u {
         back = lit(centroid, normal, true, tint);
     }
-    let mine = fetch(corner_index(tri, vi % 3u));
+    let mine = fetch(indices[vi]);
     return FlatOut(mine.clip, front, back);
 }
 
@@ -142,7 +139,7 @@ struct GouraudOut {
 
 @vertex
 fn vs_gouraud(@builtin(vertex_index) vi: u32) -> GouraudOut {
-    let v = fetch(corner_index(vi / 3u, vi % 3u));
+    let v = fetch(vi);
     let front = lit(v.world, v.normal, false, v.tint);
     var back = front;
     if frame.shading.two_sided != 0u {
@@ -157,7 +154,7 @@ fn fs_gouraud(v: GouraudOut, @builtin(front_facing) front_facing: bool) -> @loca
 }
 
 struct PhongOut {
-    @builtin(position) clip: vec4<f32>,
+    @builtin(position) @invariant clip: vec4<f32>,
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) tint: vec3<f32>,
@@ -165,11 +162,28 @@ struct PhongOut {
 
 @vertex
 fn vs_phong(@builtin(vertex_index) vi: u32) -> PhongOut {
-    let v = fetch(corner_index(vi / 3u, vi % 3u));
+    let v = fetch(vi);
     return PhongOut(v.clip, v.world, v.normal, v.tint);
 }
 
 @fragment
 fn fs_phong(v: PhongOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
     return output(lit(v.world, v.normal, !front_facing, v.tint));
+}
+
+// The depth pre-pass of Phong draws: the same clip position as vs_phong (@invariant), so that
+// the shading pass (depth test "equal") lights each visible pixel once, as raster-cpu does.
+struct DepthOut {
+    @builtin(position) @invariant clip: vec4<f32>,
+}
+
+@vertex
+fn vs_depth(@builtin(vertex_index) vi: u32) -> DepthOut {
+    return DepthOut(fetch(vi).clip);
+}
+
+// Writes nothing (the pipeline's colour write mask is empty).
+@fragment
+fn fs_depth() -> @location(0) vec4<f32> {
+    return vec4<f32>(0.0);
 }

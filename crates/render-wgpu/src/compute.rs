@@ -107,7 +107,11 @@ impl Renderer {
         let max_groups = u64::from(device.limits().max_compute_workgroups_per_dimension);
         if groups > max_groups {
             let allowed = max_groups * u64::from(WORKGROUP);
-            return Err(GpuError::LimitExceeded { what: "points per shade_points call", needed: points.len() as u64, allowed });
+            return Err(GpuError::LimitExceeded {
+                what: "points per shade_points call",
+                needed: points.len() as u64,
+                allowed,
+            });
         }
         let result_bytes = points.len() as u64 * size_of::<TermsRaw>() as u64;
         check_storage(device, "shade_points input (bytes)", points.len() as u64 * size_of::<PointRaw>() as u64)?;
@@ -123,7 +127,12 @@ impl Renderer {
         let raw: Vec<PointRaw> = points.iter().map(point_raw).collect();
         let input = init("kappa shade points", bytemuck::cast_slice(&raw), wgpu::BufferUsages::STORAGE);
         let buffer = |label, usage| {
-            device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: result_bytes, usage, mapped_at_creation: false })
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: result_bytes,
+                usage,
+                mapped_at_creation: false,
+            })
         };
         let output = buffer("kappa shade results", wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
         let readback = buffer("kappa shade read-back", wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
@@ -151,7 +160,12 @@ impl Renderer {
         let v = |c: [f32; 4]| Vec3::new(c[0], c[1], c[2]);
         Ok(bytemuck::pod_collect_to_vec::<u8, TermsRaw>(&bytes)
             .into_iter()
-            .map(|t| Terms { ambient: v(t.ambient), diffuse: v(t.diffuse), specular: v(t.specular), emissive: v(t.emissive) })
+            .map(|t| Terms {
+                ambient: v(t.ambient),
+                diffuse: v(t.diffuse),
+                specular: v(t.specular),
+                emissive: v(t.emissive),
+            })
             .collect())
     }
 }

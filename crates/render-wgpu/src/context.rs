@@ -35,25 +35,30 @@ fn lock(sink: &Mutex<Sink>) -> std::sync::MutexGuard<'_, Sink> {
 
 impl Gpu {
     /// Picks an adapter (compatible with `surface` when given) and opens a device on it with
-    /// the adapter's own limits.
-    pub fn new(instance: wgpu::Instance, surface: Option<&wgpu::Surface<'_>>) -> Result<Gpu, GpuError> {
+    /// `limits`, or the adapter's own limits when `None`.
+    pub fn new(
+        instance: wgpu::Instance,
+        surface: Option<&wgpu::Surface<'_>>,
+        limits: Option<wgpu::Limits>,
+    ) -> Result<Gpu, GpuError> {
         let options = wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
             force_fallback_adapter: false,
             compatible_surface: surface,
             ..Default::default()
         };
-        let adapter = pollster::block_on(instance.request_adapter(&options))
-            .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
+        let adapter =
+            pollster::block_on(instance.request_adapter(&options)).map_err(|e| GpuError::NoAdapter(e.to_string()))?;
         check_capabilities(&adapter)?;
         let desc = wgpu::DeviceDescriptor {
             label: Some("kappa"),
             required_features: wgpu::Features::empty(),
-            required_limits: adapter.limits(),
+            required_limits: limits.unwrap_or_else(|| adapter.limits()),
             ..Default::default()
         };
-        let (device, queue) = pollster::block_on(adapter.request_device(&desc))
-            .map_err(|e| GpuError::Device(format!("{} ({}): {e}", adapter.get_info().name, adapter.get_info().backend)))?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&desc)).map_err(|e| {
+            GpuError::Device(format!("{} ({}): {e}", adapter.get_info().name, adapter.get_info().backend))
+        })?;
         let sink = Arc::new(Mutex::new(Sink::default()));
         let errors = Arc::clone(&sink);
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| lock(&errors).errors.push(e.to_string())));

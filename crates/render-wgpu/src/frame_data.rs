@@ -38,7 +38,12 @@ fn buffer(device: &wgpu::Device, label: &str, size: u64, usage: wgpu::BufferUsag
     })
 }
 
-fn frame_group(device: &wgpu::Device, layouts: &Layouts, frame: &wgpu::Buffer, lights: &wgpu::Buffer) -> wgpu::BindGroup {
+fn frame_group(
+    device: &wgpu::Device,
+    layouts: &Layouts,
+    frame: &wgpu::Buffer,
+    lights: &wgpu::Buffer,
+) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("kappa frame"),
         layout: &layouts.frame,
@@ -160,11 +165,20 @@ impl FrameData {
             let Some(buffers) = meshes.get(&draw.mesh) else { continue };
             let offset = bytes.len() as u64;
             let allowed = u64::from(u32::MAX);
-            let offset32 = u32::try_from(offset)
-                .map_err(|_| GpuError::LimitExceeded { what: "draw uniforms (bytes)", needed: offset, allowed })?;
+            let offset32 = u32::try_from(offset).map_err(|_| GpuError::LimitExceeded {
+                what: "draw uniforms (bytes)",
+                needed: offset,
+                allowed,
+            })?;
             bytes.extend_from_slice(bytemuck::bytes_of(&DrawRaw::new(draw, view_proj)));
             bytes.resize(align_up(bytes.len() as u64, self.draw_stride) as usize, 0);
-            let key = PipelineKey { mode: draw.shading, cull: frame.cull_back_faces, format };
+            let key = PipelineKey {
+                mode: draw.shading,
+                cull: frame.cull_back_faces,
+                mirrored: draw.mirrored(),
+                depth_only: false,
+                format,
+            };
             calls.push(DrawCall { key, mesh: draw.mesh.clone(), offset: offset32, vertex_count: buffers.vertex_count });
         }
         let needed = (bytes.len() as u64).max(self.draw_stride);

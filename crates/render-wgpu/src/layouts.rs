@@ -5,7 +5,13 @@ use material::ShadingMode;
 use std::collections::HashMap;
 use std::num::NonZeroU64;
 
-fn entry(binding: u32, visibility: wgpu::ShaderStages, ty: wgpu::BufferBindingType, dynamic: bool, min: u64) -> wgpu::BindGroupLayoutEntry {
+fn entry(
+    binding: u32,
+    visibility: wgpu::ShaderStages,
+    ty: wgpu::BufferBindingType,
+    dynamic: bool,
+    min: u64,
+) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility,
@@ -61,6 +67,11 @@ impl Layouts {
 pub(crate) struct PipelineKey {
     pub mode: ShadingMode,
     pub cull: bool,
+    /// The draw's transform mirrors: front faces are clockwise on screen.
+    pub mirrored: bool,
+    /// Phong draws only: the depth pre-pass pipeline (no colour, depth "less") rather than the
+    /// shading pipeline (depth "equal", no depth writes).
+    pub depth_only: bool,
     pub format: wgpu::TextureFormat,
 }
 
@@ -101,12 +112,22 @@ impl Pipelines {
     }
 }
 
-fn build(device: &wgpu::Device, layouts: &Layouts, module: &wgpu::ShaderModule, key: PipelineKey) -> wgpu::RenderPipeline {
+fn build(
+    device: &wgpu::Device,
+    layouts: &Layouts,
+    module: &wgpu::ShaderModule,
+    key: PipelineKey,
+) -> wgpu::RenderPipeline {
     let (vs, fs) = match key.mode {
+        _ if key.depth_only => ("vs_depth", "fs_depth"),
         ShadingMode::Flat => ("vs_flat", "fs_flat"),
         ShadingMode::Gouraud => ("vs_gouraud", "fs_gouraud"),
         ShadingMode::Phong => ("vs_phong", "fs_phong"),
     };
+    // Phong pixels are shaded only where the pre-pass left their own depth.
+    let shade_visible_only = key.mode == ShadingMode::Phong && !key.depth_only;
+    let (depth_write, compare) =
+        if shade_visible_only { (false, wgpu::CompareFunction::Equal) } else { (true, wgpu::CompareFunction::Less) };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(vs),
         layout: Some(&layouts.pipeline),
@@ -119,7 +140,7 @@ fn build(device: &wgpu::Device, layouts: &Layouts, module: &wgpu::ShaderModule, 
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,
             strip_index_format: None,
-            front_face: wgpu::FrontFace::Ccw,
+            front_face: if key.mirrored { wgpu::FrontFace::Cw } else { wgpu::FrontFace::Ccw },
             cull_mode: key.cull.then_some(wgpu::Face::Back),
             unclipped_depth: false,
             polygon_mode: wgpu::PolygonMode::Fill,
@@ -127,8 +148,8 @@ fn build(device: &wgpu::Device, layouts: &Layouts, module: &wgpu::ShaderModule, 
         },
         depth_stencil: Some(wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
+            depth_write_enabled: Some(depth_write),
+            depth_compare: Some(compare),
             stencil: wgpu::StencilState::default(),
             bias: wgpu::DepthBiasState::default(),
         }),
@@ -140,7 +161,7 @@ fn build(device: &wgpu::Device, layouts: &Layouts, module: &wgpu::ShaderModule, 
             targets: &[Some(wgpu::ColorTargetState {
                 format: key.format,
                 blend: None,
-                write_mask: wgpu::ColorWrites::ALL,
+                write_mask: if key.depth_only { wgpu::ColorWrites::empty() } else { wgpu::ColorWrites::ALL },
             })],
         }),
         multiview_mask: None,

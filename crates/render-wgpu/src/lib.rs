@@ -11,9 +11,10 @@
 //!   device's storage-binding size), no pipeline rebuilt when the count changes. Pipelines are
 //!   cached per (shading mode, culling, target format) and built once.
 //! - Vertices are pulled from storage buffers (one upload per mesh, kept while the mesh lives), so
-//!   flat triangles can be lit once from their three world-space corners: the face normal
-//!   `cross(p1 − p0, p2 − p0)` at the centroid, with the mean vertex colour; no provoking vertex is
-//!   involved (all three vertices compute the same colour).
+//!   flat triangles can be lit once from their three world-space corners, as raster-cpu does: the
+//!   face normal `cross(p1 − p0, p2 − p0)` in the mesh's winding (negated for mirrored draws) at
+//!   the centroid, with the mean vertex colour; no provoking vertex is involved (all three
+//!   vertices compute the same colour, interpolated `flat`).
 //! - Headless renders go to an `Rgba32Float` target and a `Depth32Float` depth buffer, both read
 //!   back (rows padded to [`wgpu::COPY_BYTES_PER_ROW_ALIGNMENT`]); the 8-bit image is encoded on
 //!   the CPU by `material::Encoding`, the encoder raster-cpu uses, and [`material::Rendered`]
@@ -55,7 +56,8 @@
 //!         assert!(image.rgba8[centre] > 200); // lit head-on: 0.8 diffuse
 //!         assert_eq!(image.rgba8[0], 0); // background
 //!     }
-//!     Err(e) => println!("no GPU here: {e}"),
+//!     Err(e) if std::env::var("KAPPA_REQUIRE_GPU").as_deref() == Ok("1") => panic!("no GPU: {e}"),
+//!     Err(e) => println!("skipped, no GPU adapter: {e}"),
 //! }
 //! ```
 
@@ -77,3 +79,9 @@ pub use raw::{LightRaw, to_raw};
 pub use renderer::Renderer;
 pub use surface::{Presented, WindowSurface};
 pub use wgpu;
+
+/// The renderer can move to (and be shared with) other threads, e.g. inside a backend enum.
+const _: fn() = || {
+    fn send_sync<T: Send + Sync>() {}
+    send_sync::<Renderer>();
+};

@@ -13,6 +13,8 @@ const FLOATS_PER_VERTEX: usize = 9;
 #[derive(Debug)]
 pub(crate) struct MeshBuffers {
     pub bind_group: wgpu::BindGroup,
+    /// The indices, also bound as the index buffer of indexed (Gouraud and Phong) draws.
+    pub indices: wgpu::Buffer,
     pub vertex_count: u32,
 }
 
@@ -43,10 +45,10 @@ impl MeshCache {
         mesh: &Arc<Mesh>,
     ) -> Result<(), GpuError> {
         let k = key(mesh);
-        if let Some(e) = self.entries.get(&k) {
-            if e.mesh.upgrade().is_some_and(|m| Arc::ptr_eq(&m, mesh)) {
-                return Ok(());
-            }
+        if let Some(e) = self.entries.get(&k)
+            && e.mesh.upgrade().is_some_and(|m| Arc::ptr_eq(&m, mesh))
+        {
+            return Ok(());
         }
         let buffers = upload(device, layout, mesh)?;
         self.entries.insert(k, Entry { mesh: Arc::downgrade(mesh), buffers });
@@ -103,7 +105,7 @@ fn upload(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, mesh: &Mesh) ->
     let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("kappa indices"),
         contents: bytemuck::cast_slice(&mesh.indices),
-        usage: storage,
+        usage: storage | wgpu::BufferUsages::INDEX,
     });
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("kappa mesh"),
@@ -113,5 +115,5 @@ fn upload(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, mesh: &Mesh) ->
             wgpu::BindGroupEntry { binding: 1, resource: indices.as_entire_binding() },
         ],
     });
-    Ok(MeshBuffers { bind_group, vertex_count })
+    Ok(MeshBuffers { bind_group, indices, vertex_count })
 }

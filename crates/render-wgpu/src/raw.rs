@@ -322,7 +322,9 @@ mod tests {
         let r = LightRaw::from_light(&spot.with_cone(Cone::Smooth { inner_deg: 30.0, outer_deg: 30.0 }));
         assert_eq!(r.cone_b, 1000.0);
         assert_eq!(r.cone_a, (30f64.to_radians().cos()) as f32);
-        let r = LightRaw::from_light(&Light::point(Vec3::ONE, Vec3::ONE, 1.0).with_attenuation(Attenuation::Range { range: 3.0 }));
+        let r = LightRaw::from_light(
+            &Light::point(Vec3::ONE, Vec3::ONE, 1.0).with_attenuation(Attenuation::Range { range: 3.0 }),
+        );
         assert_eq!((r.attenuation, r.att_a), (2, (1.0f64 / 3.0) as f32));
         let d = LightRaw::from_light(&Light::directional(Vec3::NEG_Y, Vec3::ONE, 1.0));
         assert_eq!((d.kind, d.direction), (1, [0.0, 1.0, 0.0]));

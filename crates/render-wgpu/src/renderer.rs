@@ -4,13 +4,13 @@ use crate::GpuError;
 use crate::compute::ShadePass;
 use crate::context::{Gpu, instance};
 use crate::frame_data::{DrawCall, FrameData};
-use crate::layouts::{Layouts, Pipelines};
+use crate::layouts::{Layouts, PipelineKey, Pipelines};
 use crate::meshes::MeshCache;
 use crate::raw::OutputMode;
 use crate::targets::{Depth, LINEAR_FORMAT, Offscreen};
 use glam::Vec3;
 use material::frame::linear_to_srgb;
-use material::{Encoding, Frame, Rendered};
+use material::{Encoding, Frame, Rendered, ShadingMode};
 
 /// The wgpu renderer: one device, its pipelines (built once per variant), and the buffers and
 /// targets reused from frame to frame.
@@ -30,12 +30,19 @@ impl Renderer {
     /// A headless renderer on the best adapter found (Vulkan, Metal, DX12 or GL; lavapipe on a
     /// machine without a GPU). Fails with [`GpuError::NoAdapter`] when there is none.
     pub fn new() -> Result<Renderer, GpuError> {
-        Renderer::from_gpu(Gpu::new(instance(), None)?)
+        Renderer::from_gpu(Gpu::new(instance(), None, None)?)
+    }
+
+    /// A headless renderer whose device has exactly `limits` (which must not exceed the
+    /// adapter's), for example `wgpu::Limits::default()` to check a frame against WebGPU's
+    /// guaranteed limits.
+    pub fn with_limits(limits: wgpu::Limits) -> Result<Renderer, GpuError> {
+        Renderer::from_gpu(Gpu::new(instance(), None, Some(limits))?)
     }
 
     /// A renderer whose adapter can present to `surface`, which must come from `instance`.
     pub fn for_surface(instance: wgpu::Instance, surface: &wgpu::Surface<'_>) -> Result<Renderer, GpuError> {
-        Renderer::from_gpu(Gpu::new(instance, Some(surface))?)
+        Renderer::from_gpu(Gpu::new(instance, Some(surface), None)?)
     }
 
     /// The instance the renderer's headless constructor uses (create window surfaces from it
@@ -163,12 +170,20 @@ impl Renderer {
     }
 
     /// Uploads everything `frame` needs and builds missing pipelines.
-    fn prepare(&mut self, frame: &Frame, format: wgpu::TextureFormat, mode: OutputMode) -> Result<Vec<DrawCall>, GpuError> {
+    fn prepare(
+        &mut self,
+        frame: &Frame,
+        format: wgpu::TextureFormat,
+        mode: OutputMode,
+    ) -> Result<Vec<DrawCall>, GpuError> {
         let (device, queue) = (&self.gpu.device, &self.gpu.queue);
         self.data.write_frame(device, queue, &self.layouts, frame, mode)?;
         let calls = self.data.write_draws(device, queue, &self.layouts, &mut self.meshes, frame, format)?;
         for call in &calls {
             self.pipelines.ensure(device, &self.layouts, call.key);
+            if call.key.mode == ShadingMode::Phong {
+                self.pipelines.ensure(device, &self.layouts, depth_key(call.key));
+            }
         }
         self.gpu.take_errors()?;
         Ok(calls)
@@ -198,16 +213,34 @@ impl Renderer {
             ..Default::default()
         });
         pass.set_bind_group(0, &self.data.frame_group, &[]);
+        // Depth of the Phong draws first, so that their pixels are shaded once.
+        for call in calls.iter().filter(|c| c.key.mode == ShadingMode::Phong) {
+            self.draw_call(&mut pass, call, depth_key(call.key));
+        }
         for call in calls {
-            let (Some(pipeline), Some(mesh)) = (self.pipelines.get(&call.key), self.meshes.get(&call.mesh)) else {
-                continue;
-            };
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(1, &self.data.draw_group, &[call.offset]);
-            pass.set_bind_group(2, &mesh.bind_group, &[]);
-            pass.draw(0..call.vertex_count, 0..1);
+            self.draw_call(&mut pass, call, call.key);
         }
     }
+
+    fn draw_call(&self, pass: &mut wgpu::RenderPass<'_>, call: &DrawCall, key: PipelineKey) {
+        let (Some(pipeline), Some(mesh)) = (self.pipelines.get(&key), self.meshes.get(&call.mesh)) else {
+            return;
+        };
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(1, &self.data.draw_group, &[call.offset]);
+        pass.set_bind_group(2, &mesh.bind_group, &[]);
+        if key.mode == ShadingMode::Flat {
+            pass.draw(0..call.vertex_count, 0..1);
+        } else {
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..call.vertex_count, 0, 0..1);
+        }
+    }
+}
+
+/// The depth pre-pass variant of a Phong pipeline key.
+fn depth_key(key: PipelineKey) -> PipelineKey {
+    PipelineKey { depth_only: true, ..key }
 }
 
 /// The camera must give a finite projection.

@@ -25,7 +25,9 @@ pub enum Presented {
 impl Renderer {
     /// A renderer for a window, and the window's surface. `target` is, for example, an
     /// `Arc<winit::window::Window>`.
-    pub fn for_window<'w>(target: impl Into<wgpu::SurfaceTarget<'w>>) -> Result<(Renderer, wgpu::Surface<'w>), GpuError> {
+    pub fn for_window<'w>(
+        target: impl Into<wgpu::SurfaceTarget<'w>>,
+    ) -> Result<(Renderer, wgpu::Surface<'w>), GpuError> {
         let instance = instance();
         let surface = instance.create_surface(target).map_err(|e| GpuError::Surface(e.to_string()))?;
         let renderer = Renderer::for_surface(instance, &surface)?;
@@ -71,9 +73,9 @@ impl<'w> WindowSurface<'w> {
     /// preferring an sRGB format.
     pub fn new(renderer: &Renderer, surface: wgpu::Surface<'w>, width: u32, height: u32) -> Result<Self, GpuError> {
         let (width, height) = (width.max(1), height.max(1));
-        let mut config = surface
-            .get_default_config(renderer.adapter(), width, height)
-            .ok_or_else(|| GpuError::Surface(format!("adapter {} cannot present to this window", renderer.adapter_name())))?;
+        let mut config = surface.get_default_config(renderer.adapter(), width, height).ok_or_else(|| {
+            GpuError::Surface(format!("adapter {} cannot present to this window", renderer.adapter_name()))
+        })?;
         let caps = surface.get_capabilities(renderer.adapter());
         if let Some(f) = caps.formats.iter().find(|f| f.is_srgb()) {
             config.format = *f;

@@ -79,7 +79,11 @@ impl Offscreen {
         let max = device.limits().max_buffer_size;
         let color_size = color_row * u64::from(height);
         if color_size > max {
-            return Err(GpuError::LimitExceeded { what: "colour read-back buffer (bytes)", needed: color_size, allowed: max });
+            return Err(GpuError::LimitExceeded {
+                what: "colour read-back buffer (bytes)",
+                needed: color_size,
+                allowed: max,
+            });
         }
         let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
         let color = texture(device, "kappa colour", width, height, LINEAR_FORMAT, usage);

@@ -5,7 +5,9 @@
 mod common;
 
 use glam::{DVec3, Vec3};
-use lighting_math::{Attenuation, Cone, Eye, Light, Lighting, LightingOptions, Specular, Surface, Terms, TermsF64, Viewer};
+use lighting_math::{
+    Attenuation, Cone, Eye, Light, Lighting, LightingOptions, Specular, Surface, Terms, TermsF64, Viewer,
+};
 use render_wgpu::ShadeInput;
 
 /// The tolerance both f32 paths must meet: the largest error relative to the largest term of
@@ -91,8 +93,11 @@ fn cases() -> Vec<Case> {
     // Every light kind, attenuation and cone form, in every reflection model.
     let kinds = vec![
         Light::point(Vec3::new(1.0, 2.0, 3.0), Vec3::new(1.0, 0.9, 0.8), 1.5),
-        Light::point(Vec3::new(-2.0, 1.0, 2.0), Vec3::ONE, 4.0)
-            .with_attenuation(Attenuation::Classic { constant: 0.5, linear: 0.2, quadratic: 0.1 }),
+        Light::point(Vec3::new(-2.0, 1.0, 2.0), Vec3::ONE, 4.0).with_attenuation(Attenuation::Classic {
+            constant: 0.5,
+            linear: 0.2,
+            quadratic: 0.1,
+        }),
         Light::point(Vec3::new(0.0, -1.0, 1.5), Vec3::ONE, 2.0).with_attenuation(Attenuation::Range { range: 3.0 }),
         Light::spot(Vec3::new(0.0, 0.0, 3.0), Vec3::NEG_Z, Vec3::ONE, 2.0)
             .with_cone(Cone::Classic { cutoff_deg: 30.0, exponent: 8.0 }),
@@ -100,10 +105,20 @@ fn cases() -> Vec<Case> {
             .with_cone(Cone::Smooth { inner_deg: 10.0, outer_deg: 25.0 }),
         Light::directional(Vec3::new(-0.3, -0.4, -1.0), Vec3::new(0.7, 0.8, 1.0), 1.0),
         Light::ambient(Vec3::new(0.3, 0.2, 0.1), 0.5),
-        Light::point(Vec3::new(0.5, 0.5, 1.0), Vec3::ONE, 1.0).with_colors(Vec3::splat(0.1), Vec3::new(0.2, 0.4, 0.6), Vec3::ONE),
+        Light::point(Vec3::new(0.5, 0.5, 1.0), Vec3::ONE, 1.0).with_colors(
+            Vec3::splat(0.1),
+            Vec3::new(0.2, 0.4, 0.6),
+            Vec3::ONE,
+        ),
     ];
     for o in every_model() {
-        cases.push(Case { name: "every light kind", lights: kinds.clone(), options: o, eye, points: grid(&mut rng, 1.0, &sigmas) });
+        cases.push(Case {
+            name: "every light kind",
+            lights: kinds.clone(),
+            options: o,
+            eye,
+            points: grid(&mut rng, 1.0, &sigmas),
+        });
     }
 
     // d = 0: the light at the shaded point (L = N), denominators clamped at 1e-30.
@@ -138,7 +153,10 @@ fn cases() -> Vec<Case> {
         let behind = Eye { position: Vec3::new(0.0, 0.0, 5.0), backward: Vec3::Z };
         cases.push(Case {
             name: "L = -E",
-            lights: vec![Light::directional(Vec3::Z, Vec3::ONE, 1.0), Light::point(Vec3::new(0.0, 0.0, -3.0), Vec3::ONE, 1.0)],
+            lights: vec![
+                Light::directional(Vec3::Z, Vec3::ONE, 1.0),
+                Light::point(Vec3::new(0.0, 0.0, -3.0), Vec3::ONE, 1.0),
+            ],
             options: o,
             eye: behind,
             points: vec![point(Vec3::ZERO, Vec3::NEG_Z, s), point(Vec3::ZERO, Vec3::new(0.0, 0.6, -0.8), shiny(0.0))],
@@ -148,7 +166,10 @@ fn cases() -> Vec<Case> {
     // N·L = 0 exactly: no diffuse, no specular.
     cases.push(Case {
         name: "N·L = 0",
-        lights: vec![Light::directional(Vec3::X, Vec3::ONE, 1.0), Light::point(Vec3::new(3.0, 0.0, 0.0), Vec3::ONE, 1.0)],
+        lights: vec![
+            Light::directional(Vec3::X, Vec3::ONE, 1.0),
+            Light::point(Vec3::new(3.0, 0.0, 0.0), Vec3::ONE, 1.0),
+        ],
         options: LightingOptions::default(),
         eye,
         points: vec![point(Vec3::ZERO, Vec3::Z, shiny(0.0)), point(Vec3::ZERO, Vec3::Y, shiny(1e6))],
@@ -216,8 +237,11 @@ fn cases() -> Vec<Case> {
     // Scales 1e-6 .. 1e6 of the whole scene, and of the light colours.
     for scale in [1e-6f32, 1e-3, 1e3, 1e6] {
         let lights = vec![
-            Light::point(Vec3::new(1.0, 2.0, 3.0) * scale, Vec3::ONE, 1.0)
-                .with_attenuation(Attenuation::Classic { constant: 0.0, linear: 0.0, quadratic: 1.0 }),
+            Light::point(Vec3::new(1.0, 2.0, 3.0) * scale, Vec3::ONE, 1.0).with_attenuation(Attenuation::Classic {
+                constant: 0.0,
+                linear: 0.0,
+                quadratic: 1.0,
+            }),
             Light::spot(Vec3::new(0.0, 0.0, 3.0) * scale, Vec3::NEG_Z, Vec3::ONE, scale)
                 .with_attenuation(Attenuation::Range { range: 5.0 * scale }),
             Light::directional(Vec3::new(0.2, -0.3, -1.0), Vec3::ONE, scale),
@@ -244,7 +268,13 @@ fn cases() -> Vec<Case> {
             }
         })
         .collect();
-    cases.push(Case { name: "1000 lights", lights: many, options: LightingOptions::default(), eye, points: grid(&mut rng, 1.0, &[16.0]) });
+    cases.push(Case {
+        name: "1000 lights",
+        lights: many,
+        options: LightingOptions::default(),
+        eye,
+        points: grid(&mut rng, 1.0, &[16.0]),
+    });
 
     // Denormal offsets of the position and the light.
     let tiny = Vec3::new(1e-39, -2e-39, 3e-40);
@@ -253,7 +283,11 @@ fn cases() -> Vec<Case> {
         lights: vec![Light::point(tiny, Vec3::ONE, 1.0), Light::point(Vec3::new(1.0, 1.0, 1.0), Vec3::ONE, 1.0)],
         options: LightingOptions::default(),
         eye,
-        points: vec![point(Vec3::ZERO, Vec3::Z, s), point(tiny * 0.5, Vec3::Z, s), point(Vec3::new(1e-38, 0.0, 0.0), tiny, s)],
+        points: vec![
+            point(Vec3::ZERO, Vec3::Z, s),
+            point(tiny * 0.5, Vec3::Z, s),
+            point(Vec3::new(1e-38, 0.0, 0.0), tiny, s),
+        ],
     });
     cases
 }
@@ -290,7 +324,10 @@ fn hard_cases_match_the_f64_reference() {
             let c = lighting.shade(p.position, p.normal, p.back_facing, &p.surface);
             let (ec, eg) = (error(&c, &r), error(g, &r));
             if !finite(g) || eg > TOLERANCE {
-                failures.push(format!("{}: point {:?} n {:?} back {}: gpu {g:?} vs f64 {r:?} (err {eg:e})", case.name, p.position, p.normal, p.back_facing));
+                failures.push(format!(
+                    "{}: point {:?} n {:?} back {}: gpu {g:?} vs f64 {r:?} (err {eg:e})",
+                    case.name, p.position, p.normal, p.back_facing
+                ));
             }
             assert!(ec <= TOLERANCE, "{}: the CPU f32 path itself misses the tolerance: {ec:e}", case.name);
             cpu_worst = cpu_worst.max(ec);
@@ -305,5 +342,10 @@ fn hard_cases_match_the_f64_reference() {
     for (name, c, g) in &worst {
         eprintln!("{name:<32} {c:>12.3e} {g:>12.3e}");
     }
-    assert!(failures.is_empty(), "{} GPU results miss the tolerance {TOLERANCE:e}:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} GPU results miss the tolerance {TOLERANCE:e}:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }

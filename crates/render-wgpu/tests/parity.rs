@@ -33,7 +33,12 @@ fn draw(mesh: &Arc<Mesh>, transform: Mat4, material: Material, shading: ShadingM
 fn base(eye: Vec3, lights: Vec<Light>, draws: Vec<Draw>) -> Frame {
     Frame {
         camera: Camera { eye, target: Vec3::new(0.0, 0.2, 0.0), ..Camera::default() },
-        output: Output { width: WIDTH, height: HEIGHT, background: Vec3::new(0.02, 0.03, 0.05), encoding: Encoding::Srgb },
+        output: Output {
+            width: WIDTH,
+            height: HEIGHT,
+            background: Vec3::new(0.02, 0.03, 0.05),
+            encoding: Encoding::Srgb,
+        },
         lighting: LightingOptions::default(),
         cull_back_faces: false,
         lights,
@@ -62,7 +67,10 @@ fn scene_of(m: &Meshes, mode: ShadingMode) -> Vec<Draw> {
         draw(&m.sphere, Mat4::from_translation(Vec3::new(-0.9, 0.6, 0.0)), shiny(), mode),
         draw(
             &m.cube,
-            Mat4::from_rotation_translation(Quat::from_euler(glam::EulerRot::XYZ, 0.4, 0.7, 0.1), Vec3::new(1.1, 0.5, 0.3)),
+            Mat4::from_rotation_translation(
+                Quat::from_euler(glam::EulerRot::XYZ, 0.4, 0.7, 0.1),
+                Vec3::new(1.1, 0.5, 0.3),
+            ),
             matte(Vec3::new(0.3, 0.6, 0.9)),
             mode,
         ),
@@ -124,14 +132,20 @@ fn scenes() -> Vec<(&'static str, Frame)> {
             draw(&m.floor, Mat4::from_translation(Vec3::new(0.0, 0.8, 0.0)), shiny(), mode),
             draw(&m.sphere, Mat4::from_translation(Vec3::new(0.0, -0.5, -0.5)), matte(Vec3::ONE), mode),
         ];
-        let mut f = base(Vec3::new(0.5, -2.5, 4.0), vec![Light::point(Vec3::new(0.0, -1.5, 2.0), Vec3::ONE, 1.5), sky], below);
+        let mut f =
+            base(Vec3::new(0.5, -2.5, 4.0), vec![Light::point(Vec3::new(0.0, -1.5, 2.0), Vec3::ONE, 1.5), sky], below);
         f.lighting.two_sided = two_sided;
         v.push((name, f));
     }
 
     // Back-face culling, and mirrored transforms that keep their front faces.
     let mut f = base(eye(), vec![point, sky], scene_of(&m, ShadingMode::Phong));
-    f.draws.push(draw(&m.floor, Mat4::from_rotation_x(-2.5) * Mat4::from_translation(Vec3::new(0.0, 0.0, 1.0)), shiny(), ShadingMode::Phong));
+    f.draws.push(draw(
+        &m.floor,
+        Mat4::from_rotation_x(-2.5) * Mat4::from_translation(Vec3::new(0.0, 0.0, 1.0)),
+        shiny(),
+        ShadingMode::Phong,
+    ));
     f.cull_back_faces = true;
     v.push(("culling", f));
     let mirror = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
@@ -146,9 +160,28 @@ fn scenes() -> Vec<(&'static str, Frame)> {
 
     // Vertex colours tint the diffuse colour; non-uniform scale (the normal matrix).
     let tinted = vec![
-        draw(&m.colored_sphere, Mat4::from_scale_rotation_translation(Vec3::new(1.4, 0.8, 1.0), Quat::from_rotation_y(0.5), Vec3::new(-0.6, 0.5, 0.0)), matte(Vec3::ONE), ShadingMode::Phong),
-        draw(&m.colored_sphere, Mat4::from_translation(Vec3::new(1.3, 0.5, 0.5)), matte(Vec3::ONE), ShadingMode::Gouraud),
-        draw(&m.colored_sphere, Mat4::from_scale_rotation_translation(Vec3::splat(0.5), Quat::IDENTITY, Vec3::new(0.3, -0.2, 1.8)), matte(Vec3::ONE), ShadingMode::Flat),
+        draw(
+            &m.colored_sphere,
+            Mat4::from_scale_rotation_translation(
+                Vec3::new(1.4, 0.8, 1.0),
+                Quat::from_rotation_y(0.5),
+                Vec3::new(-0.6, 0.5, 0.0),
+            ),
+            matte(Vec3::ONE),
+            ShadingMode::Phong,
+        ),
+        draw(
+            &m.colored_sphere,
+            Mat4::from_translation(Vec3::new(1.3, 0.5, 0.5)),
+            matte(Vec3::ONE),
+            ShadingMode::Gouraud,
+        ),
+        draw(
+            &m.colored_sphere,
+            Mat4::from_scale_rotation_translation(Vec3::splat(0.5), Quat::IDENTITY, Vec3::new(0.3, -0.2, 1.8)),
+            matte(Vec3::ONE),
+            ShadingMode::Flat,
+        ),
     ];
     v.push(("vertex colours, non-uniform scale", base(eye(), vec![point, sun, sky], tinted)));
 
@@ -171,7 +204,8 @@ fn scenes() -> Vec<(&'static str, Frame)> {
             match i % 4 {
                 0 => Light::point(p, c, 1.0),
                 1 => Light::point(p, c, 3.0).with_attenuation(Attenuation::Range { range: 3.5 }),
-                2 => Light::spot(p, (Vec3::ZERO - p).normalize(), c, 2.0).with_cone(Cone::Smooth { inner_deg: 10.0, outer_deg: 35.0 }),
+                2 => Light::spot(p, (Vec3::ZERO - p).normalize(), c, 2.0)
+                    .with_cone(Cone::Smooth { inner_deg: 10.0, outer_deg: 35.0 }),
                 _ => Light::directional(-p.normalize(), c, 0.5),
             }
         })
@@ -255,7 +289,12 @@ fn gpu_matches_cpu_on_every_scene() {
         }
         if s.matching < MIN_MATCHING {
             let path = write_failure(name, &g, &c);
-            failures.push(format!("{name}: {:.3}% of pixels within {CHANNEL_TOLERANCE}/255 (max diff {}), see {}", s.matching * 100.0, s.max_diff, path.display()));
+            failures.push(format!(
+                "{name}: {:.3}% of pixels within {CHANNEL_TOLERANCE}/255 (max diff {}), see {}",
+                s.matching * 100.0,
+                s.max_diff,
+                path.display()
+            ));
         }
     }
     assert!(failures.is_empty(), "parity failures:\n{}", failures.join("\n"));
@@ -263,11 +302,9 @@ fn gpu_matches_cpu_on_every_scene() {
 
 #[test]
 fn test_meshes_face_outward() {
-    for (name, mesh, out) in [
-        ("sphere", sphere(1.0, 12, 6), None),
-        ("cube", cube(1.0), None),
-        ("plane", plane(2.0, 3), Some(Vec3::Y)),
-    ] {
+    for (name, mesh, out) in
+        [("sphere", sphere(1.0, 12, 6), None), ("cube", cube(1.0), None), ("plane", plane(2.0, 3), Some(Vec3::Y))]
+    {
         mesh.validate().unwrap();
         for t in mesh.indices.chunks_exact(3) {
             let p = |i: u32| mesh.positions[i as usize];

@@ -38,10 +38,8 @@ fn pipelines_are_built_once_whatever_the_light_count() {
     let mut last = None;
     for (i, n) in [0usize, 1, 7, 300, 5000, 3].into_iter().enumerate() {
         let r = gpu.render(&frame(64, 48, ring_of_lights(n), &mesh, ShadingMode::Phong)).expect("render");
-        if i == 0 {
-            assert_eq!(gpu.pipelines_built(), 1);
-        }
-        assert_eq!(gpu.pipelines_built(), 1, "{n} lights rebuilt a pipeline");
+        // Phong: the shading pipeline and its depth pre-pass.
+        assert_eq!(gpu.pipelines_built(), 2, "{n} lights rebuilt a pipeline");
         assert!(covered(&r) > 200);
         if let Some(prev) = last.replace(r.rgba8.clone()) {
             assert_ne!(prev, r.rgba8, "{n} lights rendered the same image as the previous count");
@@ -50,12 +48,12 @@ fn pipelines_are_built_once_whatever_the_light_count() {
     for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Flat] {
         gpu.render(&frame(64, 48, ring_of_lights(2), &mesh, mode)).expect("render");
     }
-    assert_eq!(gpu.pipelines_built(), 3, "one pipeline per shading mode");
+    assert_eq!(gpu.pipelines_built(), 4, "one pipeline per shading mode");
     let mut culled = frame(64, 48, ring_of_lights(2), &mesh, ShadingMode::Flat);
     culled.cull_back_faces = true;
     gpu.render(&culled).expect("render");
     gpu.render(&culled).expect("render");
-    assert_eq!(gpu.pipelines_built(), 4, "culling is a variant, built once");
+    assert_eq!(gpu.pipelines_built(), 5, "culling is a variant, built once");
 }
 
 #[test]
@@ -78,7 +76,9 @@ fn limits_and_bad_frames_are_errors() {
     let mesh = Arc::new(cube(0.5));
     let max = gpu.device().limits().max_texture_dimension_2d;
     match gpu.render(&frame(max + 1, 4, Vec::new(), &mesh, ShadingMode::Flat)) {
-        Err(GpuError::LimitExceeded { needed, allowed, .. }) => assert_eq!((needed, allowed), (u64::from(max) + 1, u64::from(max))),
+        Err(GpuError::LimitExceeded { needed, allowed, .. }) => {
+            assert_eq!((needed, allowed), (u64::from(max) + 1, u64::from(max)))
+        }
         other => panic!("expected LimitExceeded, got {other:?}"),
     }
     assert!(matches!(gpu.render(&frame(0, 4, Vec::new(), &mesh, ShadingMode::Flat)), Err(GpuError::Frame(_))));
@@ -93,7 +93,12 @@ fn limits_and_bad_frames_are_errors() {
 #[test]
 fn malformed_meshes_are_skipped() {
     let Some(mut gpu) = common::gpu("malformed") else { return };
-    let bad = Arc::new(Mesh { positions: vec![Vec3::ZERO; 3], normals: vec![Vec3::Z; 3], colors: None, indices: vec![0, 1, 7] });
+    let bad = Arc::new(Mesh {
+        positions: vec![Vec3::ZERO; 3],
+        normals: vec![Vec3::Z; 3],
+        colors: None,
+        indices: vec![0, 1, 7],
+    });
     let good = Arc::new(cube(0.5));
     let mut f = frame(16, 16, Vec::new(), &bad, ShadingMode::Phong);
     let r = gpu.render(&f).expect("render");
@@ -109,11 +114,25 @@ fn odd_sizes_read_back_unpadded_rows() {
     let mesh = Arc::new(sphere(1.0, 16, 8));
     let mut cpu = raster_cpu::Renderer::new();
     for (w, h) in [(1, 1), (37, 23), (65, 3), (257, 11)] {
-        let f = frame(w, h, vec![Light::directional(Vec3::new(-1.0, -1.0, -1.0), Vec3::ONE, 1.0)], &mesh, ShadingMode::Flat);
+        let f = frame(
+            w,
+            h,
+            vec![Light::directional(Vec3::new(-1.0, -1.0, -1.0), Vec3::ONE, 1.0)],
+            &mesh,
+            ShadingMode::Flat,
+        );
         let g = gpu.render(&f).expect("render");
         let c = cpu.render(&f).expect("cpu");
-        assert_eq!((g.rgba8.len(), g.linear.len(), g.depth.len()), ((w * h * 4) as usize, (w * h) as usize, (w * h) as usize));
-        let close = g.rgba8.chunks(4).zip(c.rgba8.chunks(4)).filter(|(a, b)| a.iter().zip(*b).all(|(x, y)| x.abs_diff(*y) <= 2)).count();
+        assert_eq!(
+            (g.rgba8.len(), g.linear.len(), g.depth.len()),
+            ((w * h * 4) as usize, (w * h) as usize, (w * h) as usize)
+        );
+        let close = g
+            .rgba8
+            .chunks(4)
+            .zip(c.rgba8.chunks(4))
+            .filter(|(a, b)| a.iter().zip(*b).all(|(x, y)| x.abs_diff(*y) <= 2))
+            .count();
         assert!(close as f64 >= 0.99 * (w * h) as f64, "{w}x{h}: {close} of {} pixels match the CPU", w * h);
         for (dg, dc) in g.depth.iter().zip(&c.depth) {
             assert!((0.0..=1.0).contains(dg));
@@ -188,7 +207,10 @@ fn render_into(gpu: &mut Renderer, f: &Frame, format: wgpu::TextureFormat) -> Ve
     let mut enc = device.create_command_encoder(&Default::default());
     enc.copy_texture_to_buffer(
         texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo { buffer: &buffer, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(row), rows_per_image: None } },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(row), rows_per_image: None },
+        },
         wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
     );
     gpu.queue().submit([enc.finish()]);
@@ -203,7 +225,8 @@ fn render_to_view_encodes_like_the_read_back() {
     let Some(mut gpu) = common::gpu("render_to_view") else { return };
     let mesh = Arc::new(sphere(1.0, 24, 12));
     for encoding in [Encoding::Srgb, Encoding::Linear] {
-        let mut f = frame(48, 40, vec![Light::point(Vec3::new(2.0, 2.0, 3.0), Vec3::ONE, 1.0)], &mesh, ShadingMode::Phong);
+        let mut f =
+            frame(48, 40, vec![Light::point(Vec3::new(2.0, 2.0, 3.0), Vec3::ONE, 1.0)], &mesh, ShadingMode::Phong);
         f.output.encoding = encoding;
         let reference = gpu.render(&f).expect("render").rgba8;
         for format in [wgpu::TextureFormat::Rgba8Unorm, wgpu::TextureFormat::Rgba8UnormSrgb] {
@@ -226,4 +249,31 @@ fn a_lost_device_is_an_error_not_a_panic() {
         Err(GpuError::DeviceLost(reason)) => assert!(reason.contains("Destroyed"), "{reason}"),
         other => panic!("expected DeviceLost, got {other:?}"),
     }
+}
+
+#[test]
+fn the_light_buffer_respects_the_storage_binding_limit() {
+    // Skips like the other GPU tests; the limits below are lowered from the adapter's.
+    let Some(probe) = common::gpu("light limit") else { return };
+    let mut limits = probe.device().limits();
+    drop(probe);
+    let capacity = 100u64;
+    limits.max_storage_buffer_binding_size = capacity * render_wgpu::raw::LIGHT_RAW_SIZE;
+    let mut gpu = Renderer::with_limits(limits).expect("a device with lower limits");
+    let tri = Arc::new(Mesh {
+        positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+        normals: vec![Vec3::Z; 3],
+        colors: None,
+        indices: vec![0, 1, 2],
+    });
+    let ok = frame(8, 8, ring_of_lights(capacity as usize), &tri, ShadingMode::Phong);
+    gpu.render(&ok).expect("as many lights as the limit allows");
+    match gpu.render(&frame(8, 8, ring_of_lights(capacity as usize + 1), &tri, ShadingMode::Phong)) {
+        Err(GpuError::LimitExceeded { what, needed, allowed }) => {
+            assert!(what.contains("light"), "{what}");
+            assert_eq!((needed, allowed), ((capacity + 1) * 96, capacity * 96));
+        }
+        other => panic!("expected LimitExceeded, got {other:?}"),
+    }
+    gpu.render(&ok).expect("still usable");
 }

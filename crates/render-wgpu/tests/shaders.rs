@@ -41,7 +41,8 @@ fn every_module_validates_with_naga() {
     for (name, _, source) in modules {
         let module = naga::front::wgsl::parse_str(&source)
             .unwrap_or_else(|e| panic!("module {name}: {}", e.emit_to_string(&source)));
-        let mut validator = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all());
+        let mut validator =
+            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all());
         if let Err(e) = validator.validate(&module) {
             panic!("module {name}: {}", e.emit_to_string(&source));
         }

@@ -27,7 +27,12 @@ fn frame(width: u32, height: u32, n: u32) -> Frame {
     Frame {
         output: Output { width, height, ..Output::default() },
         lights: vec![Light::point(Vec3::new(n as f32 * 0.2, 0.0, 2.0), Vec3::ONE, 1.0)],
-        draws: vec![Draw { mesh: Arc::new(mesh), transform: Mat4::IDENTITY, material: Material::default(), shading: ShadingMode::Phong }],
+        draws: vec![Draw {
+            mesh: Arc::new(mesh),
+            transform: Mat4::IDENTITY,
+            material: Material::default(),
+            shading: ShadingMode::Phong,
+        }],
         ..Frame::default()
     }
 }
@@ -50,7 +55,9 @@ struct App {
 
 impl App {
     fn open(event_loop: &ActiveEventLoop) -> Result<Gpu, String> {
-        let attributes = Window::default_attributes().with_title("render-wgpu window test").with_inner_size(winit::dpi::PhysicalSize::new(160, 120));
+        let attributes = Window::default_attributes()
+            .with_title("render-wgpu window test")
+            .with_inner_size(winit::dpi::PhysicalSize::new(160, 120));
         let window = Arc::new(event_loop.create_window(attributes).map_err(|e| format!("create_window: {e}"))?);
         let (renderer, surface) = Renderer::for_window(window.clone()).map_err(|e| e.to_string())?;
         let size = window.inner_size();

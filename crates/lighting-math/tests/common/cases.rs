@@ -249,14 +249,10 @@ pub fn cones() -> Vec<Case> {
             spot_case(&format!("smooth cone, inner = outer = {a}"), cone, a as f64, TOL_SMOOTH_EDGE)
         })
         .collect();
-    v.push(spot_case(
-        "classic cone, cutoff 0",
-        Cone::Classic { cutoff_deg: 0.0, exponent: 2.0 },
-        0.0,
-        TOL_PLAIN,
-    ));
+    v.push(spot_case("classic cone, cutoff 0", Cone::Classic { cutoff_deg: 0.0, exponent: 2.0 }, 0.0, TOL_PLAIN));
     // Cutoff 90 lights the whole half space; the plane y = 5 through the light is its edge.
-    let mut c90 = spot_case("classic cone, cutoff 90", Cone::Classic { cutoff_deg: 90.0, exponent: 3.0 }, 80.0, TOL_PLAIN);
+    let mut c90 =
+        spot_case("classic cone, cutoff 90", Cone::Classic { cutoff_deg: 90.0, exponent: 3.0 }, 80.0, TOL_PLAIN);
     c90.points.extend((0..8).map(|i| Point::new(Vec3::new(1.0 + i as f32, 5.0, 0.5), Vec3::NEG_Z)));
     v.push(c90);
     v
@@ -353,9 +349,8 @@ pub fn denormals() -> Vec<Case> {
     assert!(tiny.is_subnormal());
     let lights = [
         coloured(Light::point(Vec3::new(1.0, 3.0, 2.0) * tiny, Vec3::ONE, 1.0)),
-        coloured(Light::point(Vec3::new(-2.0, 1.0, 0.5) * tiny, Vec3::ONE, 1.0)).with_attenuation(
-            Attenuation::Classic { constant: 1.0, linear: 1.0, quadratic: 1.0 },
-        ),
+        coloured(Light::point(Vec3::new(-2.0, 1.0, 0.5) * tiny, Vec3::ONE, 1.0))
+            .with_attenuation(Attenuation::Classic { constant: 1.0, linear: 1.0, quadratic: 1.0 }),
     ];
     let mut g = Lcg(6);
     let points: Vec<Point> = (0..32)
@@ -375,8 +370,11 @@ pub fn denormals() -> Vec<Case> {
         points: points.clone(),
         tol: TOL_PLAIN,
     };
-    let dim = [Light::point(Vec3::new(1.0, 3.0, 2.0), Vec3::new(1.0, 0.5, 0.25), 1e-39)
-        .with_colors(Vec3::splat(3e-39), Vec3::splat(2e-39), Vec3::splat(1e-39))];
+    let dim = [Light::point(Vec3::new(1.0, 3.0, 2.0), Vec3::new(1.0, 0.5, 0.25), 1e-39).with_colors(
+        Vec3::splat(3e-39),
+        Vec3::splat(2e-39),
+        Vec3::splat(1e-39),
+    )];
     let colours = Case {
         name: "denormal colours".into(),
         lighting: lighting(&dim, LightingOptions::default(), Eye::looking_at(Vec3::new(0.5, 2.0, 4.0), Vec3::ZERO)),

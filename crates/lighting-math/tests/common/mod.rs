@@ -60,7 +60,13 @@ impl Err {
             self.rel = self.rel.max(e / r.abs());
         }
         let bound = tol.rel * r.abs() + tol.abs * scale;
-        self.ratio = self.ratio.max(if e == 0.0 { 0.0 } else if bound > 0.0 { e / bound } else { f64::INFINITY });
+        self.ratio = self.ratio.max(if e == 0.0 {
+            0.0
+        } else if bound > 0.0 {
+            e / bound
+        } else {
+            f64::INFINITY
+        });
     }
 }
 
@@ -109,8 +115,7 @@ pub fn batch(lighting: &Lighting, level: SimdLevel, points: &[Point], surface: &
 pub fn measure(case: &Case) -> Measured {
     let refs = reference(case);
     let mut finite = refs.iter().all(|t| comps(t).iter().all(|c| c.is_finite()));
-    let scale =
-        refs.iter().flat_map(|t| comps(t)).map(|c| c.max_element()).fold(0.0f64, f64::max).max(f64::MIN_POSITIVE);
+    let scale = refs.iter().flat_map(comps).map(|c| c.max_element()).fold(0.0f64, f64::max).max(f64::MIN_POSITIVE);
     let mut f32e = Err::default();
     for (p, r) in case.points.iter().zip(&refs) {
         let t = case.lighting.shade(p.position, p.normal, p.back, &case.surface);

@@ -27,7 +27,12 @@ pub fn scene(width: u32, height: u32, mode: ShadingMode, lights: Vec<Light>) -> 
         ..Camera::default()
     };
     let draws = vec![
-        draw(shapes::uv_sphere(0.9, 32, 16), Mat4::from_translation(Vec3::new(-0.9, 0.9, 0.0)), shiny(Vec3::new(0.9, 0.3, 0.2)), mode),
+        draw(
+            shapes::uv_sphere(0.9, 32, 16),
+            Mat4::from_translation(Vec3::new(-0.9, 0.9, 0.0)),
+            shiny(Vec3::new(0.9, 0.3, 0.2)),
+            mode,
+        ),
         draw(
             shapes::cube(0.6),
             Mat4::from_translation(Vec3::new(1.1, 0.6, 0.3)) * Mat4::from_rotation_y(0.6),
@@ -160,7 +165,9 @@ pub fn check_golden(name: &str, image: &Rendered) {
     if bad > allowed {
         save(&path, name, "actual", &image.rgba8, w, h);
         save(&path, name, "diff", &diff, w, h);
-        panic!("{name}: {bad} pixels differ by more than 2/255 (allowed {allowed}, worst {worst}); see {name}-actual.png and {name}-diff.png");
+        panic!(
+            "{name}: {bad} pixels differ by more than 2/255 (allowed {allowed}, worst {worst}); see {name}-actual.png and {name}-diff.png"
+        );
     }
 }
 

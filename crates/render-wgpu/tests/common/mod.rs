@@ -5,13 +5,19 @@
 pub mod meshes;
 
 use render_wgpu::{GpuError, Renderer};
+use std::io::Write;
+
+/// Prints past the test harness's output capture, so that a skip is always visible.
+pub fn say(message: &str) {
+    let _ = writeln!(std::io::stderr().lock(), "{message}");
+}
 
 /// The renderer, or `None` (with the reason printed) when this machine has no adapter.
 /// With `KAPPA_REQUIRE_GPU=1` a missing adapter is a failure instead of a skip.
 pub fn gpu(test: &str) -> Option<Renderer> {
     match Renderer::new() {
         Ok(r) => {
-            eprintln!("{test}: running on {}", r.adapter_name());
+            say(&format!("{test}: running on {}", r.adapter_name()));
             Some(r)
         }
         Err(e) => {
@@ -21,7 +27,7 @@ pub fn gpu(test: &str) -> Option<Renderer> {
             }
             match e {
                 GpuError::NoAdapter(_) | GpuError::Device(_) => {
-                    eprintln!("{test}: SKIPPED, no GPU adapter: {e}");
+                    say(&format!("{test}: SKIPPED, no GPU adapter (set KAPPA_REQUIRE_GPU=1 to fail instead): {e}"));
                     None
                 }
                 other => panic!("{test}: renderer creation failed: {other}"),
