@@ -46,7 +46,8 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
     }
     let mut scene = None;
     let (mut out, mut frames) = (None, None);
-    let mut opts = Options { scene: PathBuf::new(), backend: BackendChoice::Auto, width: None, height: None, shading: None };
+    let mut opts =
+        Options { scene: PathBuf::new(), backend: BackendChoice::Auto, width: None, height: None, shading: None };
     let mut it = argv[1..].iter();
     while let Some(a) = it.next() {
         let mut value = |flag: &str| it.next().cloned().ok_or_else(|| format!("{flag} needs a value"));
@@ -54,21 +55,29 @@ pub fn parse(argv: &[String]) -> Result<Command, String> {
             "-o" | "--output" if sub == "render" => out = Some(PathBuf::from(value(a)?)),
             "--frames" if sub == "bench" => {
                 let v = value(a)?;
-                frames = Some(v.parse::<usize>().ok().filter(|n| (1..=1_000_000).contains(n)).ok_or_else(|| {
-                    format!("--frames expects an integer from 1 to 1000000, got `{v}`")
-                })?);
+                frames = Some(
+                    v.parse::<usize>()
+                        .ok()
+                        .filter(|n| (1..=1_000_000).contains(n))
+                        .ok_or_else(|| format!("--frames expects an integer from 1 to 1000000, got `{v}`"))?,
+                );
             }
-            "--backend" if sub != "info" => opts.backend = value(a)?.parse().map_err(|e: kappa::Error| e.to_string())?,
+            "--backend" if sub != "info" => {
+                opts.backend = value(a)?.parse().map_err(|e: kappa::Error| e.to_string())?
+            }
             "--width" => opts.width = Some(size(a, &value(a)?)?),
             "--height" => opts.height = Some(size(a, &value(a)?)?),
             "--shading" => {
                 let v = value(a)?;
                 opts.shading = Some(
-                    ShadingMode::parse(&v).ok_or_else(|| format!("--shading expects flat, gouraud or phong, got `{v}`"))?,
+                    ShadingMode::parse(&v)
+                        .ok_or_else(|| format!("--shading expects flat, gouraud or phong, got `{v}`"))?,
                 );
             }
             "-h" | "--help" => return Ok(Command::Help),
-            flag if flag.starts_with('-') && flag.len() > 1 => return Err(format!("unknown option `{flag}` for `{sub}`")),
+            flag if flag.starts_with('-') && flag.len() > 1 => {
+                return Err(format!("unknown option `{flag}` for `{sub}`"));
+            }
             path if scene.is_none() => scene = Some(PathBuf::from(path)),
             extra => return Err(format!("unexpected argument `{extra}`")),
         }

@@ -51,7 +51,7 @@ pub enum BackendChoice {
     Cpu,
     /// The GPU; an error when there is no adapter.
     Wgpu,
-    /// The GPU when an adapter exists and the `wgpu` feature is on, else the CPU.
+    /// The GPU when the `wgpu` feature is on and a hardware adapter exists, else the CPU.
     #[default]
     Auto,
 }
@@ -97,12 +97,30 @@ fn wgpu() -> Result<Selected, Error> {
     Err(Error::Backend("this kappa was built without the wgpu backend (rebuild with `--features wgpu`)".into()))
 }
 
-/// Creates the backend `choice` asks for.
+/// True for adapters that rasterize on the CPU (Mesa's llvmpipe/lavapipe, SwiftShader, WARP):
+/// `auto` prefers kappa's own CPU backend to them.
+fn is_software(description: &str) -> bool {
+    let d = description.to_ascii_lowercase();
+    ["llvmpipe", "lavapipe", "swiftshader", "basic render"].iter().any(|s| d.contains(s))
+}
+
+/// Creates the backend `choice` asks for: `auto` takes the GPU when the `wgpu` feature is on
+/// and a hardware adapter exists, and otherwise the CPU backend, saying why in
+/// [`Selected::fallback`].
 pub fn select_backend(choice: BackendChoice) -> Result<Selected, Error> {
     match choice {
         BackendChoice::Cpu => cpu(),
         BackendChoice::Wgpu => wgpu(),
+        BackendChoice::Auto if !cfg!(feature = "wgpu") => cpu(),
         BackendChoice::Auto => match wgpu() {
+            Ok(s) if is_software(&s.backend.description()) && cfg!(feature = "cpu") => {
+                let mut c = cpu()?;
+                c.fallback = Some(format!(
+                    "the only GPU adapter is a software rasterizer ({}); using the cpu backend instead",
+                    s.backend.description()
+                ));
+                Ok(c)
+            }
             Ok(s) => Ok(s),
             Err(gpu_err) if cfg!(feature = "cpu") => {
                 let mut s = cpu()?;

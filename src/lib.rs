@@ -21,20 +21,30 @@
 //!     colors: None,
 //!     indices: vec![0, 1, 2, 0, 2, 3],
 //! });
-//! let _wall = scene.world.spawn((quad, Transform::default(), Material::preset("red_plastic").unwrap()));
+//! let matte_red = Material::new(Vec3::ZERO, Vec3::new(0.8, 0.0, 0.0), Vec3::ZERO, Vec3::ZERO, 1.0).unwrap();
+//! let wall = scene.world.spawn((quad, Transform::default(), matte_red));
 //! let lamp = scene.world.spawn((LightSource(Light::point(Vec3::new(0.0, 0.0, 2.0), Vec3::ONE, 1.0)), Transform::default()));
 //! scene.world.spawn((Camera { eye: Vec3::new(0.0, 0.0, 4.0), ..Camera::default() },));
 //!
 //! let mut backend = kappa::select_backend(kappa::BackendChoice::Auto).unwrap().backend;
+//! let mut images = Vec::new();
 //! for frame_number in 0..2 {
 //!     // Move the light each frame, then gather and render.
-//!     scene.world.get::<&mut Transform>(lamp).unwrap().translation.x = frame_number as f32 * 0.5;
+//!     scene.world.get::<&mut Transform>(lamp).unwrap().translation.x = frame_number as f32 * 1.5;
 //!     let (frame, report) = scene.frame();
 //!     assert_eq!(report.draws, 1);
 //!     let image = backend.render(&frame).unwrap();
 //!     let centre = ((24 * 64 + 32) * 4) as usize;
-//!     assert!(image.rgba8[centre] > 100 && image.rgba8[centre + 1] < 50, "the wall is lit red");
+//!     assert!(image.rgba8[centre] > 150 && image.rgba8[centre + 1] == 0, "the wall is lit red");
+//!     images.push(image);
 //! }
+//! assert_ne!(images[0].rgba8, images[1].rgba8, "the light moved");
+//! // Swap the material: now the wall is green.
+//! scene.world.insert_one(wall, Material::preset("green_plastic").unwrap()).unwrap();
+//! let image = backend.render(&scene.frame().0).unwrap();
+//! let centre = ((24 * 64 + 32) * 4) as usize;
+//! assert!(image.rgba8[centre + 1] > image.rgba8[centre]);
+//! // kappa::save_png(&image, std::path::Path::new("frame.png")) writes it out.
 //! ```
 
 pub use lighting_math;
@@ -46,6 +56,6 @@ mod backend;
 mod error;
 mod output;
 
-pub use backend::{select_backend, Backend, BackendChoice, Selected};
+pub use backend::{Backend, BackendChoice, Selected, select_backend};
 pub use error::Error;
 pub use output::{render_scene, save_png};

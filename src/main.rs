@@ -4,7 +4,7 @@ mod args;
 
 use args::{Command, Options};
 use kappa::scene::Scene;
-use kappa::{select_backend, Error};
+use kappa::{Error, select_backend};
 use std::process::ExitCode;
 use std::time::Instant;
 

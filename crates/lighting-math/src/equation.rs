@@ -290,7 +290,10 @@ pub fn shade_point<S: Real, T: FromScalar<S>>(
                 let (l, d, ok) = offset.robust_normalize();
                 let l = V3::select(ok, l, n);
                 let d = d.min(T::splat(f32::MAX as f64));
-                let reachable = offset.x.is_finite().and(offset.y.is_finite()).and(offset.z.is_finite());
+                // Out of reach where the offset leaves f32's range (in f64 too, so both agree).
+                let big = offset.x.abs().max(offset.y.abs()).max(offset.z.abs());
+                let max = T::splat(f32::MAX as f64);
+                let reachable = big.lt(max).or(big.eq(max));
                 (l, T::select(reachable, attenuate(attenuation, d) * cone(spot, l), zero))
             }
         };

@@ -2,7 +2,10 @@
 //!
 //! The lane types are plain arrays with element-wise operations; inlined into a function
 //! compiled with `#[target_feature(enable = "avx2,fma")]` (8 lanes) or `"avx512f"` (16 lanes),
-//! LLVM turns each operation into one vector instruction. `exp` and `ln_1p` are polynomial
+//! LLVM's SLP vectoriser turns the operations into vector instructions (masks are `bool`
+//! arrays, which it keeps in mask registers; arrays are built with plain loops, not `core::array::from_fn`).
+//! It does not always use the full width (parts of the AVX-512 kernel stay 4- or 8-wide): the
+//! speed-ups are measured in `benches/shade.rs`. `exp` and `ln_1p` are polynomial
 //! approximations (Cephes `expf`/`logf`, relative error below 2·10⁻⁷) so that they vectorise too.
 
 use crate::real::{FromScalar, Mask, Real};
@@ -57,10 +60,10 @@ macro_rules! lanes {
         #[repr(C, align(64))]
         pub struct $name(pub [f32; $n]);
 
-        #[doc = concat!("A mask of ", $n, " lanes: all bits set where true.")]
+        #[doc = concat!("A mask of ", $n, " lanes: true where the condition holds.")]
         #[derive(Clone, Copy, Debug, PartialEq)]
         #[repr(C, align(64))]
-        pub struct $mask(pub [u32; $n]);
+        pub struct $mask(pub [bool; $n]);
 
         impl $name {
             /// Number of lanes.
@@ -75,7 +78,7 @@ macro_rules! lanes {
             }
             #[inline(always)]
             fn cmp(self, o: Self, f: impl Fn(f32, f32) -> bool) -> $mask {
-                $mask(build(|i| if f(self.0[i], o.0[i]) { u32::MAX } else { 0 }))
+                $mask(build(|i| f(self.0[i], o.0[i])))
             }
             #[inline(always)]
             fn bits(self) -> [u32; $n] {
@@ -120,8 +123,8 @@ macro_rules! lanes {
             #[inline(always)]
             fn mask_from(s: &[bool]) -> $mask {
                 match s.first_chunk::<$n>() {
-                    Some(full) => $mask(build(|i| if full[i] { u32::MAX } else { 0 })),
-                    None => $mask(build(|i| if s.get(i).copied().unwrap_or(false) { u32::MAX } else { 0 })),
+                    Some(full) => $mask(*full),
+                    None => $mask(build(|i| s.get(i).copied().unwrap_or(false))),
                 }
             }
         }
@@ -205,10 +208,7 @@ macro_rules! lanes {
             }
             #[inline(always)]
             fn abs(self) -> Self {
-                {
-                    let b = self.bits();
-                    Self::from_bits(build(|i| b[i] & 0x7fff_ffff))
-                }
+                self.map(f32::abs)
             }
             #[inline(always)]
             fn sqrt(self) -> Self {
@@ -248,10 +248,7 @@ macro_rules! lanes {
             }
             #[inline(always)]
             fn is_finite(self) -> $mask {
-                {
-                    let b = self.bits();
-                    $mask(build(|i| if b[i] & 0x7f80_0000 != 0x7f80_0000 { u32::MAX } else { 0 }))
-                }
+                $mask(build(|i| self.0[i].is_finite()))
             }
             #[inline(always)]
             fn pow2_scale(self) -> Self {
@@ -260,8 +257,7 @@ macro_rules! lanes {
             }
             #[inline(always)]
             fn select(m: $mask, a: Self, b: Self) -> Self {
-                let (a, b) = (a.bits(), b.bits());
-                Self::from_bits(build(|i| (a[i] & m.0[i]) | (b[i] & !m.0[i])))
+                $name(build(|i| if m.0[i] { a.0[i] } else { b.0[i] }))
             }
         }
 
@@ -310,7 +306,7 @@ macro_rules! lanes {
             let mut m = $name::from_bits(build(|i| (bits[i] & 0x007f_ffff) | 0x3f00_0000));
             // m in [0.5, 1): move to [sqrt(1/2), sqrt(2)).
             let small = m.lt($name::splat(core::f32::consts::FRAC_1_SQRT_2 as f64));
-            let e: [i32; $n] = build(|i| e[i] - (small.0[i] & 1) as i32);
+            let e: [i32; $n] = build(|i| e[i] - small.0[i] as i32);
             m = $name::select(small, m + m, m) - $name::splat(1.0);
             let z = m * m;
             let mut y = $name::splat(7.037_683_6e-2);
@@ -391,7 +387,7 @@ mod tests {
         let m = a.gt(F32x8::splat(1.5));
         let s = F32x8::select(m, a, F32x8::splat(0.0));
         assert_eq!(s.0[..4], [0.0, 2.0, 3.0, 0.0]);
-        assert_eq!(F32x8::splat(f64::NAN).is_finite().0[0], 0);
+        assert!(!F32x8::splat(f64::NAN).is_finite().0[0]);
         assert_eq!(F32x8::splat(-3.0).abs().0[7], 3.0);
     }
 }

@@ -136,7 +136,9 @@ impl Lighting {
     /// Shades every point of `input` on `level` (lowered to what the CPU has) and writes the
     /// sum of `options.terms` to `out` (linear RGB, one array per channel), saturated at
     /// `f32::MAX`. Allocates nothing: the lights prepared by [`Lighting::new`] are broadcast to
-    /// the lanes as they are used.
+    /// the lanes as they are used. A partial last chunk costs a full chunk of lanes, so for a
+    /// handful of points (fewer than about half a chunk) [`SimdLevel::Scalar`] or
+    /// [`Lighting::shade`] is faster (see `benches/shade.rs`).
     pub fn shade_batch(
         &self,
         level: SimdLevel,

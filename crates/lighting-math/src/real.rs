@@ -7,7 +7,8 @@
 
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-/// A boolean per lane: `bool` for scalars, a bit mask for SIMD lanes.
+/// A boolean per lane: `bool` for scalars, an array of `bool`s for SIMD lanes (LLVM keeps
+/// them in mask registers).
 pub trait Mask: Copy {
     /// Lane-wise logical and.
     fn and(self, other: Self) -> Self;

@@ -2,9 +2,10 @@
 //! the per-pixel path back to back.
 //!
 //! The scene: 12 spheres (24×12 segments) on a 32×32-cell floor, 8 384 triangles. Lights: one
-//! directional light, plus point lights with a finite range (culled per tile) for the 8- and
-//! 64-light cases. After criterion's measurements, a summary prints ms per frame, ns per
-//! pixel-light (visible pixels × lights) and triangles per second from a median of timed frames.
+//! directional light, plus point lights with a finite range (culled per 16×16 block) for the 8-
+//! and 64-light cases. After criterion's measurements, a summary prints ms per frame, ns per
+//! pixel-light (visible pixels × lights), triangles per second, and the lights per pixel the
+//! per-pixel path evaluated after culling, from a median of timed frames.
 //!
 //! `cargo bench -p raster-cpu --bench render -- --measurement-time 2 --warm-up-time 1`
 
@@ -89,6 +90,10 @@ fn bench(c: &mut Criterion) {
             });
         }
     }
+    // The same frame rendered into a reused image (an animation loop): no 40 MB allocation.
+    let f = frame(ShadingMode::Phong, 8);
+    let mut image = renderer.render(&f).unwrap();
+    g.bench_function("phong/8-lights/render_into", |b| b.iter(|| renderer.render_into(&f, black_box(&mut image))));
     g.finish();
     let mut g = c.benchmark_group("render-1080p-simd");
     for level in levels() {
@@ -99,8 +104,19 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-/// Median wall time of `n` frames, in seconds.
-fn median_time(r: &mut Renderer, f: &Frame, n: usize) -> f64 {
+/// CPU time (user + system) of this process so far, in seconds, where `/proc` tells it.
+/// Unlike wall time it does not grow when other processes take the cores.
+fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the command name (which is in parentheses): utime and stime are 12 and 13.
+    let rest = stat.rsplit_once(')')?.1;
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0) // USER_HZ is 100 on Linux
+}
+
+/// Median and best wall time of `n` frames, in seconds.
+fn median_time(r: &mut Renderer, f: &Frame, n: usize) -> (f64, f64) {
     let mut t: Vec<f64> = (0..n)
         .map(|_| {
             let s = Instant::now();
@@ -109,14 +125,26 @@ fn median_time(r: &mut Renderer, f: &Frame, n: usize) -> f64 {
         })
         .collect();
     t.sort_by(f64::total_cmp);
-    t[n / 2]
+    (t[n / 2], t[0])
 }
 
 fn summary(_: &mut Criterion) {
-    println!("\nsummary (median of 15 frames, 1920x1080):");
+    println!("\nsummary (median and best of 15 frames, 1920x1080; ns/px-light = median / (visible pixels x lights);");
+    println!("cpu ms = CPU time of all threads per frame; * = per-pixel path after per-block range culling:");
+    println!("evaluated lights per pixel, and median time per evaluation):");
     println!(
-        "{:<8} {:>7} {:>7} {:>9} {:>11} {:>14} {:>10}",
-        "mode", "lights", "simd", "ms/frame", "ns/px-light", "Mtriangles/s", "visible px"
+        "{:<8} {:>6} {:>7} {:>9} {:>8} {:>8} {:>11} {:>13} {:>10} {:>11} {:>13}",
+        "mode",
+        "lights",
+        "simd",
+        "ms/frame",
+        "best ms",
+        "cpu ms",
+        "ns/px-light",
+        "Mtriangles/s",
+        "visible px",
+        "lights/px*",
+        "ns/px-light*"
     );
     let mut rows = Vec::new();
     for mode in MODES {
@@ -131,17 +159,27 @@ fn summary(_: &mut Criterion) {
         let f = frame(mode, n);
         let mut r = Renderer::with_simd(level);
         r.render(&f).unwrap();
-        let t = median_time(&mut r, &f, 15);
+        let cpu0 = cpu_seconds();
+        let (t, best) = median_time(&mut r, &f, 15);
+        let cpu = match (cpu0, cpu_seconds()) {
+            (Some(a), Some(b)) => (b - a) / 15.0,
+            _ => f64::NAN,
+        };
         let s = r.last_stats();
+        let culled = s.pixel_lights as f64 / s.pixels_visible as f64;
         println!(
-            "{:<8} {:>7} {:>7} {:>9.2} {:>11.3} {:>14.2} {:>10}",
+            "{:<8} {:>6} {:>7} {:>9.2} {:>8.2} {:>8.1} {:>11.3} {:>13.2} {:>10} {:>11.2} {:>13.3}",
             mode.name(),
             n,
             level.name(),
             t * 1e3,
+            best * 1e3,
+            cpu * 1e3,
             t * 1e9 / (s.pixels_visible as f64 * n as f64),
             s.triangles_in as f64 / t / 1e6,
-            s.pixels_visible
+            s.pixels_visible,
+            culled,
+            if s.pixel_lights > 0 { t * 1e9 / s.pixel_lights as f64 } else { f64::NAN },
         );
     }
 }

@@ -94,12 +94,18 @@ pub struct RenderStats {
 }
 
 /// The software rasterizer. Holds the SIMD level and the buffers reused from frame to frame;
-/// work runs on rayon's global thread pool.
-#[derive(Debug)]
+/// work runs on the current rayon thread pool (the global one unless called inside
+/// `ThreadPool::install`).
 pub struct Renderer {
     level: SimdLevel,
     buffers: Buffers,
     stats: RenderStats,
+}
+
+impl core::fmt::Debug for Renderer {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.debug_struct("Renderer").field("level", &self.level).field("last_stats", &self.stats).finish_non_exhaustive()
+    }
 }
 
 impl Default for Renderer {

@@ -8,7 +8,7 @@ use crate::precision::Precision;
 use crate::raster::resolve;
 use crate::setup::{DrawInfo, SetupCtx, setup_draw};
 use crate::shade::{NONE, Scratch, ShadeCtx, TileCounts, shade_tile};
-use crate::tile::{Grid, TILE, split_rows};
+use crate::tile::{Grid, TILE, TileRect, split_rows};
 use crate::tri::Tri;
 use crate::vertex::transform_draw;
 use crate::{MAX_PIXELS, MAX_SIDE, RasterError, RenderStats};
@@ -156,20 +156,8 @@ pub(crate) fn render_frame(
     let counts = jobs
         .into_par_iter()
         .map_init(Scratch::default, |scratch, (i, mut lin, mut dep, mut rgba)| {
-            let rect = grid.rect(i);
-            let mut z = [1.0f32; TILE * TILE];
-            let mut ids = [NONE; TILE * TILE];
-            for &t in &bins[i] {
-                resolve(&ctx.tris[t as usize], t, &rect, &mut z, &mut ids);
-            }
-            let counts = shade_tile(&ctx, &rect, &ids, &mut lin, scratch);
-            for (ly, ((l, d), c)) in lin.iter().zip(dep.iter_mut()).zip(rgba.iter_mut()).enumerate() {
-                for (d, z) in d.iter_mut().zip(&z[ly * TILE..]) {
-                    *d = z.clamp(0.0, 1.0);
-                }
-                encoder.row(l, c);
-            }
-            counts
+            let out = TileOut { linear: &mut lin, depth: &mut dep, rgba8: &mut rgba };
+            render_tile(&ctx, &encoder, &bins[i], &grid.rect(i), out, scratch)
         })
         .reduce(TileCounts::default, |a, b| TileCounts {
             visible: a.visible + b.visible,
@@ -178,6 +166,50 @@ pub(crate) fn render_frame(
     stats.pixels_visible = counts.visible;
     stats.pixel_lights = counts.pixel_lights;
     Ok(stats)
+}
+
+/// A tile's rows in the output image.
+struct TileOut<'a, 'b> {
+    linear: &'a mut [&'b mut [[f32; 3]]],
+    depth: &'a mut [&'b mut [f32]],
+    rgba8: &'a mut [&'b mut [u8]],
+}
+
+/// One tile: depth resolve of its binned triangles into a visibility buffer, then shading of
+/// the surviving pixels, then depth and encoded colour out. Tiles without triangles are filled.
+fn render_tile(
+    ctx: &ShadeCtx,
+    encoder: &Encoder,
+    bin: &[u32],
+    rect: &TileRect,
+    out: TileOut,
+    scratch: &mut Scratch,
+) -> TileCounts {
+    if bin.is_empty() {
+        let bg = ctx.background.to_array();
+        let px = encoder.pixel(bg);
+        for ((l, d), c) in out.linear.iter_mut().zip(out.depth.iter_mut()).zip(out.rgba8.iter_mut()) {
+            l.fill(bg);
+            d.fill(1.0);
+            for o in c.chunks_exact_mut(4) {
+                o.copy_from_slice(&px);
+            }
+        }
+        return TileCounts::default();
+    }
+    let mut z = [1.0f32; TILE * TILE];
+    let mut ids = [NONE; TILE * TILE];
+    for &t in bin {
+        resolve(&ctx.tris[t as usize], t, rect, &mut z, &mut ids);
+    }
+    let counts = shade_tile(ctx, rect, &ids, out.linear, scratch);
+    for (ly, ((l, d), c)) in out.linear.iter().zip(out.depth.iter_mut()).zip(out.rgba8.iter_mut()).enumerate() {
+        for (d, z) in d.iter_mut().zip(&z[ly * TILE..]) {
+            *d = z.clamp(0.0, 1.0);
+        }
+        encoder.row(l, c);
+    }
+    counts
 }
 
 /// Counts, per pixel, the triangles covering its centre (no depth test), through the same

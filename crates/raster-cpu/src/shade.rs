@@ -1,8 +1,8 @@
 //! Shading a resolved tile: each visible pixel once, after the depth resolve.
 //!
 //! Flat and Gouraud pixels are filled directly; per-pixel (Phong) pixels are gathered into
-//! structure-of-arrays batches, grouped by draw, and shaded through `Lighting::shade_batch` with
-//! the lights that reach the tile's visible points.
+//! structure-of-arrays batches, grouped by draw and by 16×16 block of the tile, and each batch is
+//! shaded through `Lighting::shade_batch` with only the lights that reach its points' bounding box.
 
 use crate::lights;
 use crate::precision::Precision;
@@ -15,6 +15,27 @@ use material::ShadingMode;
 
 /// The triangle id of a pixel no triangle covers.
 pub(crate) const NONE: u32 = u32::MAX;
+
+/// Side of the blocks whose lights are culled together.
+const CULL_BLOCK: usize = 16;
+/// Blocks per tile.
+const BLOCKS: usize = (TILE / CULL_BLOCK) * (TILE / CULL_BLOCK);
+
+/// The sort key of a per-pixel-shaded pixel: draw, then cull block, then pixel index in the tile.
+fn pixel_key(draw: u32, i: usize) -> u64 {
+    let block = (i / TILE / CULL_BLOCK) * (TILE / CULL_BLOCK) + (i % TILE) / CULL_BLOCK;
+    (draw as u64) << 32 | (block as u64) << 12 | i as u64
+}
+
+/// The pixel index of a key.
+fn key_pixel(k: u64) -> usize {
+    (k & 0xfff) as usize
+}
+
+/// The batch (draw and block) of a key.
+fn key_batch(k: u64) -> u64 {
+    k >> 12
+}
 
 /// What shading needs from the frame.
 pub(crate) struct ShadeCtx<'a> {
@@ -33,7 +54,7 @@ pub(crate) struct ShadeCtx<'a> {
 /// Reusable per-thread buffers of the per-pixel path.
 #[derive(Debug, Default)]
 pub(crate) struct Scratch {
-    /// `draw << 32 | pixel index in the tile`, one per per-pixel-shaded pixel.
+    /// [`pixel_key`]s, one per per-pixel-shaded pixel.
     keys: Vec<u64>,
     pos: [Vec<f32>; 3],
     nrm: [Vec<f32>; 3],
@@ -82,7 +103,7 @@ pub(crate) fn shade_tile(
                 (ShadingMode::Gouraud, p) => gouraud(p, tri, px, py),
                 (ShadingMode::Phong, Precision::Reference) => phong_reference(ctx, tri, px, py),
                 (ShadingMode::Phong, Precision::Fast(_)) => {
-                    scratch.keys.push((tri.draw as u64) << 32 | i as u64);
+                    scratch.keys.push(pixel_key(tri.draw, i));
                     continue;
                 }
             };
@@ -117,7 +138,7 @@ fn phong_reference(ctx: &ShadeCtx, tri: &Tri, px: i64, py: i64) -> [f32; 3] {
     terms.sum_of(ctx.lighting.options().terms).as_vec3().to_array()
 }
 
-/// The per-pixel path: gather, cull lights for the tile, shade in SIMD batches per draw,
+/// The per-pixel path: gather, cull lights per batch (draw and block), shade in SIMD batches,
 /// scatter. Returns the number of pixel-light evaluations.
 fn phong_batched(
     ctx: &ShadeCtx,
@@ -128,17 +149,32 @@ fn phong_batched(
     s: &mut Scratch,
 ) -> usize {
     let Scratch { keys, pos, nrm, tint, back, out, spare } = s;
-    group_by_draw(keys, spare);
+    group_by_batch(keys, spare);
     let n = keys.len();
     for v in pos.iter_mut().chain(nrm.iter_mut()).chain(tint.iter_mut()).chain(out.iter_mut()) {
         v.resize(n, 0.0);
     }
     back.resize(n, false);
-    let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+    // Pass 1: unnormalised perspective weights (in `out`, free until shading).
+    {
+        let [w0, w1, w2] = out;
+        for (j, key) in keys.iter().enumerate() {
+            let i = key_pixel(*key);
+            let tri = &ctx.tris[ids[i] as usize];
+            let w = tri.perspective_weights((rect.x0 as usize + i % TILE) as i64, (rect.y0 as usize + i / TILE) as i64);
+            (w0[j], w1[j], w2[j]) = (w[0], w[1], w[2]);
+        }
+        // Pass 2: normalise, a division per pixel in vector registers.
+        for ((a, b), c) in w0.iter_mut().zip(w1.iter_mut()).zip(w2.iter_mut()) {
+            let s = 1.0 / (*a + *b + *c);
+            (*a, *b, *c) = (*a * s, *b * s, *c * s);
+        }
+    }
+    // Pass 3: interpolate the attributes.
     for (j, key) in keys.iter().enumerate() {
-        let i = (key & 0xffff_ffff) as usize;
+        let i = key_pixel(*key);
         let tri = &ctx.tris[ids[i] as usize];
-        let b = tri.bary_f32((rect.x0 as usize + i % TILE) as i64, (rect.y0 as usize + i / TILE) as i64);
+        let b = [out[0][j], out[1][j], out[2][j]];
         let p = lerp3(&tri.world, b);
         let nv = lerp3(&tri.normal, b);
         let t = lerp3(&tri.tint, b);
@@ -148,17 +184,17 @@ fn phong_batched(
             tint[c][j] = t[c];
         }
         back[j] = tri.back_facing;
-        lo = lo.min(p);
-        hi = hi.max(p);
     }
-    let culled = lights::for_box(ctx.lighting, lo, hi);
-    let lighting = culled.as_ref().unwrap_or(ctx.lighting);
+    let mut pixel_lights = 0;
+    let mut culler = lights::Culler::new(ctx.lighting);
     let mut start = 0;
     while start < n {
-        let draw = keys[start] >> 32;
-        let end = keys[start..].iter().position(|k| k >> 32 != draw).map_or(n, |p| start + p);
-        let info = &ctx.draws[draw as usize];
+        let batch = key_batch(keys[start]);
+        let end = keys[start..].iter().position(|k| key_batch(*k) != batch).map_or(n, |p| start + p);
         let r = start..end;
+        let (lo, hi) = bounds(&sl(pos, &r));
+        let lighting = culler.for_box(lo, hi);
+        let info = &ctx.draws[(keys[start] >> 32) as usize];
         let input = BatchInput {
             position: sl(pos, &r),
             normal: sl(nrm, &r),
@@ -174,18 +210,33 @@ fn phong_batched(
         );
         // Every array above has the run's length, so the batch cannot reject it.
         debug_assert!(res.is_ok(), "{res:?}");
+        pixel_lights += r.len() * lighting.lights().len();
         start = end;
     }
     for (j, key) in keys.iter().enumerate() {
-        let i = (key & 0xffff_ffff) as usize;
+        let i = key_pixel(*key);
         rows[i / TILE][i % TILE] = [out[0][j], out[1][j], out[2][j]];
     }
-    n * lighting.lights().len()
+    pixel_lights
 }
 
-/// Orders `keys` by draw, keeping pixel order within a draw: a counting sort over the few
-/// draws of a tile (a comparison sort when they span more than 256 indices).
-fn group_by_draw(keys: &mut Vec<u64>, spare: &mut Vec<u64>) {
+/// The bounding box of the points `p` (x, y and z arrays; all finite).
+fn bounds(p: &[&[f32]; 3]) -> (Vec3, Vec3) {
+    let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+    for c in 0..3 {
+        let (mut l, mut h) = (f32::INFINITY, f32::NEG_INFINITY);
+        for &v in p[c] {
+            l = if v < l { v } else { l };
+            h = if v > h { v } else { h };
+        }
+        (lo[c], hi[c]) = (l, h);
+    }
+    (lo, hi)
+}
+
+/// Orders `keys` by batch (draw, then block), keeping pixel order within a batch: a counting
+/// sort over the few draws of a tile (a comparison sort when they span more than 256 indices).
+fn group_by_batch(keys: &mut Vec<u64>, spare: &mut Vec<u64>) {
     if keys.is_sorted() {
         return;
     }
@@ -196,17 +247,18 @@ fn group_by_draw(keys: &mut Vec<u64>, spare: &mut Vec<u64>) {
         keys.sort_unstable();
         return;
     }
-    let mut start = [0usize; 257];
+    let group = |k: &u64| (draw(k) - lo) * BLOCKS + (key_batch(*k) as usize & (BLOCKS - 1));
+    let mut start = vec![0usize; (hi - lo + 1) * BLOCKS + 1];
     for k in keys.iter() {
-        start[draw(k) - lo + 1] += 1;
+        start[group(k) + 1] += 1;
     }
-    for i in 1..257 {
+    for i in 1..start.len() {
         start[i] += start[i - 1];
     }
     spare.clear();
     spare.resize(keys.len(), 0);
     for k in keys.iter() {
-        let slot = &mut start[draw(k) - lo];
+        let slot = &mut start[group(k)];
         spare[*slot] = *k;
         *slot += 1;
     }
@@ -220,17 +272,20 @@ fn sl<'a>(a: &'a [Vec<f32>; 3], r: &core::ops::Range<usize>) -> [&'a [f32]; 3] {
 
 #[cfg(test)]
 mod tests {
-    use super::group_by_draw;
+    use super::*;
 
     #[test]
-    fn groups_keys_by_draw_in_pixel_order() {
-        let key = |draw: u64, px: u64| draw << 32 | px;
-        let mut keys = vec![key(7, 0), key(3, 1), key(7, 2), key(5, 3), key(3, 4)];
+    fn groups_keys_by_draw_and_block_in_pixel_order() {
+        let (a, b) = (TILE * 3 + 2, TILE * 40 + 50);
+        let mut keys = vec![pixel_key(7, a), pixel_key(3, b), pixel_key(7, b), pixel_key(3, a), pixel_key(5, 1)];
         let mut spare = Vec::new();
-        group_by_draw(&mut keys, &mut spare);
-        assert_eq!(keys, vec![key(3, 1), key(3, 4), key(5, 3), key(7, 0), key(7, 2)]);
-        let mut wide = vec![key(1000, 0), key(2, 1), key(1000, 2)];
-        group_by_draw(&mut wide, &mut spare);
-        assert_eq!(wide, vec![key(2, 1), key(1000, 0), key(1000, 2)]);
+        group_by_batch(&mut keys, &mut spare);
+        let expect = vec![pixel_key(3, a), pixel_key(3, b), pixel_key(5, 1), pixel_key(7, a), pixel_key(7, b)];
+        assert_eq!(keys, expect);
+        assert!(keys.iter().all(|k| [a, b, 1].contains(&key_pixel(*k))));
+        assert_ne!(key_batch(pixel_key(3, a)), key_batch(pixel_key(3, b)));
+        let mut wide = vec![pixel_key(1000, 0), pixel_key(2, 1), pixel_key(1000, 2)];
+        group_by_batch(&mut wide, &mut spare);
+        assert_eq!(wide, vec![pixel_key(2, 1), pixel_key(1000, 0), pixel_key(1000, 2)]);
     }
 }

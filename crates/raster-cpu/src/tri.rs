@@ -95,11 +95,18 @@ impl Tri {
         [self.edges[0].at(px, py), self.edges[1].at(px, py), self.edges[2].at(px, py)]
     }
 
+    /// Perspective-correct weights at pixel (px, py), in `f32`, not yet normalised (their sum
+    /// is positive at covered pixels).
+    #[inline(always)]
+    pub fn perspective_weights(&self, px: i64, py: i64) -> [f32; 3] {
+        let e = self.weights(px, py);
+        [0, 1, 2].map(|k| e[k] as f32 * self.inv_w_f32[k])
+    }
+
     /// Perspective-correct barycentric coordinates at pixel (px, py), in `f32`.
     #[inline(always)]
     pub fn bary_f32(&self, px: i64, py: i64) -> [f32; 3] {
-        let e = self.weights(px, py);
-        let b = [0, 1, 2].map(|k| e[k] as f32 * self.inv_w_f32[k]);
+        let b = self.perspective_weights(px, py);
         let s = 1.0 / (b[0] + b[1] + b[2]);
         b.map(|v| v * s)
     }

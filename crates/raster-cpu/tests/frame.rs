@@ -180,3 +180,15 @@ fn deterministic_across_thread_counts() {
         assert_eq!(one, three, "{mode:?}");
     }
 }
+
+/// A frame without draws (every tile empty) is the background at depth 1, encoded as asked.
+#[test]
+fn empty_frame_is_background() {
+    let mut f = empty_frame(150, 70);
+    f.output.background = Vec3::new(0.2, 0.5, 1.5);
+    let img = Renderer::new().render(&f).unwrap();
+    assert!(img.linear.iter().all(|c| *c == [0.2, 0.5, 1.5]));
+    assert!(img.depth.iter().all(|&d| d == 1.0));
+    let expect = Rendered::from_linear(150, 70, img.linear.clone(), img.depth.clone(), Encoding::Srgb);
+    assert_eq!(img, expect);
+}

@@ -67,6 +67,10 @@ fn bench(c: &mut Criterion) {
     let mesh = Arc::new(sphere(64, 32));
     let mut group = c.benchmark_group("wgpu_render_1280x720");
     group.sample_size(10);
+    // The fixed cost of a frame: clear, read-back of colour and depth, CPU encoding.
+    let mut empty = frame(&mesh, ShadingMode::Flat, 0, 1280, 720);
+    empty.draws.clear();
+    group.bench_function("empty", |b| b.iter(|| gpu.render(&empty).expect("render")));
     for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
         for lights in [1usize, 8, 64] {
             let f = frame(&mesh, mode, lights, 1280, 720);

@@ -1,11 +1,13 @@
 // The lighting equation of lighting-math (crates/lighting-math/src/equation.rs), mirrored in WGSL.
 //
-// Every rule of the f32 path is kept: robust normalisation (divide by the largest component
-// first), d = 0 → L = N, eye at the point → E = N, L = −E → s = 0, [N·L > 0] gating, σ = 0 → 1,
-// s^σ = exp(σ·ln(1 − u)) with u = |N − H|²/2 (Blinn) or |R − E|²/2 (Phong), attenuation
-// denominators clamped at 1e-30, classic and smooth cones with cosines prepared on the CPU in f64
-// (see `LightRaw::from_light`). Non-finite values are detected from their bits, so the result
-// does not depend on how a driver treats NaN and infinity.
+// Every rule of the f32 path is kept: robust normalisation (an exact power-of-two scaling that
+// brings the largest component near 1, from the bits, so denormal vectors work even where a GPU
+// flushes denormals), d = 0 → L = N, eye at the point → E = N, L = −E → s = 0, [N·L > 0]
+// gating, σ = 0 → 1, s^σ = exp(σ·ln(1 − u)) with u = |N − H|²/2 (Blinn) or |R − E|²/2 (Phong),
+// attenuation denominators clamped at 1e-30, lights out of reach where their offset overflows,
+// the material colour factored out of each light sum and every term saturated at f32::MAX, and
+// the cones prepared on the CPU in f64 (see `LightRaw::from_light`). Non-finite values are
+// detected from their bits, so the result does not depend on how a driver treats NaN and ∞.
 //
 // This file is concatenated in front of render.wgsl and shade.wgsl; it declares the light buffer
 // at @group(0) @binding(1).
@@ -36,6 +38,8 @@ const TERM_EMISSIVE: u32 = 8u;
 const MIN_ATTENUATION_DENOMINATOR: f32 = 1e-30;
 // f32::MIN_POSITIVE: exp results below it are flushed to zero, as in lighting-math.
 const MIN_POSITIVE: f32 = 1.17549435e-38;
+// f32::MAX: sums, terms and distances saturate here.
+const F32_MAX: f32 = 3.40282347e38;
 
 // One light, prepared on the CPU: mirrors `render_wgpu::LightRaw` (96 bytes).
 struct LightRaw {
@@ -54,7 +58,7 @@ struct LightRaw {
     att_b: f32,
     // Classic: k_q.
     att_c: f32,
-    // Classic cone: cos cutoff. Smooth cone: cos outer.
+    // Classic cone: 1 − cos cutoff. Smooth cone: cos outer.
     cone_a: f32,
     // Classic cone: exponent. Smooth cone: 1/max(cos inner − cos outer, 0.001).
     cone_b: f32,
@@ -108,16 +112,39 @@ fn is_finite_v(v: vec3<f32>) -> bool {
     return is_finite_f(v.x) && is_finite_f(v.y) && is_finite_f(v.z);
 }
 
-// V3::robust_normalize: divide by the largest component first; invalid (zero, NaN, ∞) → zero.
+// V3::robust_normalize: scale exactly by the power of two that brings the largest component to
+// [1, 2) (denormal vectors to at least 2⁻²², rebuilt from their bits), then divide by the length.
+// Invalid (zero, NaN, ∞) → zero vector, zero length.
 fn robust_normalize(v: vec3<f32>) -> Unit {
-    let a = abs(v);
-    let m = max(max(a.x, a.y), a.z);
-    let ok = is_finite_v(v) && m > 0.0;
-    let safe_m = select(1.0, m, ok);
-    let s = select(vec3<f32>(0.0), v / safe_m, ok);
+    let bits = bitcast<vec3<u32>>(v);
+    let a = bits & vec3<u32>(0x7fffffffu);
+    let mb = max(max(a.x, a.y), a.z);
+    let ok = all(a < vec3<u32>(0x7f800000u)) && mb != 0u;
+    let e = mb >> 23u;
+    let p = bitcast<f32>(select(1u, 254u - e, e <= 253u) << 23u);
+    var s = v * p;
+    if e == 0u {
+        // Every component is zero or denormal: c·2¹²⁷ = mantissa·2⁻²², exactly.
+        let mant = vec3<f32>(bits & vec3<u32>(0x007fffffu));
+        let sign = select(vec3<f32>(1.0), vec3<f32>(-1.0), (bits >> vec3<u32>(31u)) != vec3<u32>(0u));
+        s = sign * mant * 2.38418579e-7;
+    }
+    s = select(vec3<f32>(0.0), s, ok);
     let l = sqrt(dot(s, s));
     let inv = 1.0 / select(1.0, l, ok);
-    return Unit(select(vec3<f32>(0.0), s * inv, ok), select(0.0, m * l, ok), ok);
+    return Unit(select(vec3<f32>(0.0), s * inv, ok), select(0.0, l / p, ok), ok);
+}
+
+// Whether a light whose offset to the point is `o` can reach it: no component overflowed (NaN
+// components are ignored, as by lighting-math's max, unless all three are NaN).
+fn reachable(o: vec3<f32>) -> bool {
+    let a = bitcast<vec3<u32>>(o) & vec3<u32>(0x7fffffffu);
+    return !any(a == vec3<u32>(0x7f800000u)) && !all(a > vec3<u32>(0x7f800000u));
+}
+
+// Saturation at f32::MAX (overflow never becomes ∞, and so never ∞·0).
+fn sat(v: vec3<f32>) -> vec3<f32> {
+    return min(v, vec3<f32>(F32_MAX));
 }
 
 // glam's normalize_or_zero: v / |v| when 1/|v| is finite and positive, else zero.
@@ -231,10 +258,11 @@ fn cone(light: LightRaw, l: vec3<f32>) -> f32 {
         let t = clamp((cos_theta - light.cone_a) * light.cone_b, 0.0, 1.0);
         return t * t;
     }
-    // 1 − cos θ = |(−L) − axis|²/2, exact near the axis.
+    // u = 1 − cos θ: as |(−L) − axis|²/2 near the axis (no cancellation), else 1 − cos θ itself
+    // (so that cos θ = 0 gives exactly 0^exponent). Inside where u ≤ 1 − cos cutoff.
     let w = -l - light.direction;
-    let u = dot(w, w) * 0.5;
-    let inside = cos_theta >= light.cone_a && cos_theta >= 0.0;
+    let u = select(dot(w, w) * 0.5, 1.0 - cos_theta, cos_theta < 0.5);
+    let inside = u <= light.cone_a && cos_theta >= 0.0;
     return select(0.0, pow_one_minus(u, light.cone_b), inside);
 }
 
@@ -247,28 +275,31 @@ fn shade(sh: Shading, position: vec3<f32>, normal: vec3<f32>, back_facing: bool,
         let eu = robust_normalize(sh.eye_position - position);
         e = select(n, eu.v, eu.ok);
     }
-    var ambient = sh.global_ambient * s.ambient;
+    // The light sums Σ weight·l; the material colours are applied once at the end.
+    var ambient = sh.global_ambient;
     var diffuse = vec3<f32>(0.0);
     var specular = vec3<f32>(0.0);
     let count = min(sh.light_count, arrayLength(&lights));
     for (var i = 0u; i < count; i = i + 1u) {
         let light = lights[i];
         if light.kind == KIND_AMBIENT {
-            ambient = ambient + light.ambient * s.ambient;
+            ambient = ambient + light.ambient;
             continue;
         }
         var l = light.direction;
         var weight = 1.0;
         if light.kind != KIND_DIRECTIONAL {
-            let lu = robust_normalize(light.position - position);
+            let offset = light.position - position;
+            let lu = robust_normalize(offset);
             l = select(n, lu.v, lu.ok);
-            weight = attenuate(light, lu.len) * cone(light, l);
+            let d = min(lu.len, F32_MAX);
+            weight = select(0.0, attenuate(light, d) * cone(light, l), reachable(offset));
         }
-        ambient = ambient + light.ambient * s.ambient * weight;
+        ambient = ambient + light.ambient * weight;
         let ndl = dot(n, l);
         let lit = ndl > 0.0 && nn.ok;
         let lambert = select(0.0, ndl, lit);
-        diffuse = diffuse + light.diffuse * s.diffuse * (weight * lambert);
+        diffuse = diffuse + light.diffuse * (weight * lambert);
         var u = 1.0;
         if sh.specular_model == SPECULAR_BLINN {
             let hu = robust_normalize(l + e);
@@ -280,9 +311,9 @@ fn shade(sh: Shading, position: vec3<f32>, normal: vec3<f32>, back_facing: bool,
             u = dot(re, re) * 0.5;
         }
         let sp = select(0.0, pow_one_minus(u, s.shininess), lit);
-        specular = specular + light.specular * s.specular * (weight * sp);
+        specular = specular + light.specular * (weight * sp);
     }
-    return Terms(ambient, diffuse, specular, s.emissive);
+    return Terms(sat(sat(ambient) * s.ambient), sat(sat(diffuse) * s.diffuse), sat(sat(specular) * s.specular), sat(s.emissive));
 }
 
 // Terms::sum_of: the terms the frame asks for, in the CPU's order.

@@ -9,8 +9,9 @@
 // the CPU as one matrix. Mirrored draws use a pipeline with clockwise front faces, so they keep
 // their front faces. Flat triangles are lit once, with the face normal
 // cross(p1 − p0, p2 − p0) of their world-space corners (in the mesh's winding, negated for
-// mirrored draws) at the centroid (p0 + p1 + p2)/3, with the mean vertex colour; all three
-// vertices compute that same colour and it is interpolated `flat` (no provoking vertex matters).
+// mirrored draws) at the centroid (p0 + p1 + p2)/3, with the mean vertex colour, by cs_flat (a
+// compute pass); the three vertices read that one colour, interpolated `flat` (no provoking
+// vertex matters).
 
 const OUT_RAW: u32 = 0u;
 const OUT_CLAMP: u32 = 1u;
@@ -38,9 +39,9 @@ struct DrawU {
     diffuse: vec3<f32>,
     mirrored: u32,
     specular: vec3<f32>,
-    pad0: u32,
+    flat_base: u32,
     emissive: vec3<f32>,
-    pad1: u32,
+    triangle_count: u32,
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameU;
@@ -48,6 +49,9 @@ struct DrawU {
 // Nine floats per vertex: position, normal, colour (1, 1, 1 without vertex colours).
 @group(2) @binding(0) var<storage, read> vertices: array<f32>;
 @group(2) @binding(1) var<storage, read> indices: array<u32>;
+// Flat colours, two per triangle (front, back): written by cs_flat, read by vs_flat.
+@group(3) @binding(0) var<storage, read_write> flat_write: array<vec4<f32>>;
+@group(3) @binding(1) var<storage, read> flat_read: array<vec4<f32>>;
 
 struct Corner {
     clip: vec4<f32>,
@@ -106,9 +110,13 @@ struct FlatOut {
     @location(1) @interpolate(flat) back: vec3<f32>,
 }
 
-@vertex
-fn vs_flat(@builtin(vertex_index) vi: u32) -> FlatOut {
-    let tri = vi / 3u;
+// Lights every triangle of a flat draw once (a compute pass before the render pass).
+@compute @workgroup_size(64)
+fn cs_flat(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let tri = id.x + id.y * groups.x * 64u;
+    if tri >= draw.triangle_count {
+        return;
+    }
     // The face in the mesh's own winding; its normal is flipped for mirrored draws.
     let a = fetch(indices[tri * 3u]);
     let b = fetch(indices[tri * 3u + 1u]);
@@ -122,8 +130,15 @@ fn vs_flat(@builtin(vertex_index) vi: u32) -> FlatOut {
     if frame.shading.two_sided != 0u {
         back = lit(centroid, normal, true, tint);
     }
-    let mine = fetch(indices[vi]);
-    return FlatOut(mine.clip, front, back);
+    let o = (draw.flat_base + tri) * 2u;
+    flat_write[o] = vec4<f32>(front, 0.0);
+    flat_write[o + 1u] = vec4<f32>(back, 0.0);
+}
+
+@vertex
+fn vs_flat(@builtin(vertex_index) vi: u32) -> FlatOut {
+    let o = (draw.flat_base + vi / 3u) * 2u;
+    return FlatOut(fetch(indices[vi]).clip, flat_read[o].xyz, flat_read[o + 1u].xyz);
 }
 
 @fragment

@@ -79,7 +79,7 @@ fn point_raw(p: &ShadeInput) -> PointRaw {
         position: p.position.to_array(),
         back_facing: u32::from(p.back_facing),
         normal: p.normal.to_array(),
-        shininess: s.shininess,
+        shininess: s.shininess.max(0.0),
         ambient: s.ambient.to_array(),
         diffuse: s.diffuse.to_array(),
         specular: s.specular.to_array(),

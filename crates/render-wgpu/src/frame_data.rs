@@ -5,16 +5,24 @@ use crate::layouts::{Layouts, PipelineKey};
 use crate::meshes::{MeshCache, check_storage};
 use crate::raw::{DrawRaw, FrameRaw, LIGHT_RAW_SIZE, LightRaw, OutputMode, ShadingRaw, to_raw};
 use crate::targets::align_up;
-use material::Frame;
+use material::{Frame, ShadingMode};
 
 /// One draw call of a frame.
 #[derive(Debug)]
 pub(crate) struct DrawCall {
     pub key: PipelineKey,
     pub mesh: std::sync::Arc<material::Mesh>,
+    /// The dynamic offset of the draw's uniform.
     pub offset: u32,
     pub vertex_count: u32,
+    /// Flat draws: the workgroups (x, y) of the pass that lights their triangles.
+    pub flat_groups: (u32, u32),
 }
+
+/// Bytes per triangle in the flat-colour buffer: front and back colour, a vec4 each.
+const FLAT_BYTES: u64 = 32;
+/// Threads per workgroup of `cs_flat`.
+const FLAT_WORKGROUP: u64 = 64;
 
 /// Buffers that are rewritten every frame and grown when a frame needs more room.
 #[derive(Debug)]
@@ -25,8 +33,36 @@ pub(crate) struct FrameData {
     draws: wgpu::Buffer,
     draw_capacity: u64,
     draw_stride: u64,
+    flat: wgpu::Buffer,
+    flat_capacity: u64,
     pub frame_group: wgpu::BindGroup,
     pub draw_group: wgpu::BindGroup,
+    /// The flat colours, bound for reading (render) and for writing (their compute pass).
+    pub flat_read_group: wgpu::BindGroup,
+    pub flat_write_group: wgpu::BindGroup,
+}
+
+fn flat_groups(device: &wgpu::Device, layouts: &Layouts, flat: &wgpu::Buffer) -> (wgpu::BindGroup, wgpu::BindGroup) {
+    let group = |layout, binding| {
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("kappa flat colours"),
+            layout,
+            entries: &[wgpu::BindGroupEntry { binding, resource: flat.as_entire_binding() }],
+        })
+    };
+    (group(&layouts.flat_read, 1), group(&layouts.flat_write, 0))
+}
+
+/// Workgroups (x, y) covering `triangles` threads of 64, x at most `max` per dimension.
+fn dispatch_size(triangles: u64, max: u64) -> Result<(u32, u32), GpuError> {
+    let groups = triangles.div_ceil(FLAT_WORKGROUP).max(1);
+    let x = groups.min(max.max(1));
+    let y = groups.div_ceil(x);
+    if y > max {
+        let allowed = max * max * FLAT_WORKGROUP;
+        return Err(GpuError::LimitExceeded { what: "triangles per flat draw", needed: triangles, allowed });
+    }
+    Ok((x as u32, y as u32))
 }
 
 fn buffer(device: &wgpu::Device, label: &str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
@@ -78,7 +114,13 @@ impl FrameData {
         let frame = buffer(device, "kappa frame", size_of::<FrameRaw>() as u64, wgpu::BufferUsages::UNIFORM);
         let lights = buffer(device, "kappa lights", LIGHT_RAW_SIZE, wgpu::BufferUsages::STORAGE);
         let draws = buffer(device, "kappa draws", draw_stride, wgpu::BufferUsages::UNIFORM);
+        let flat = buffer(device, "kappa flat colours", FLAT_BYTES, wgpu::BufferUsages::STORAGE);
+        let (flat_read_group, flat_write_group) = flat_groups(device, layouts, &flat);
         FrameData {
+            flat,
+            flat_capacity: 1,
+            flat_read_group,
+            flat_write_group,
             frame_group: frame_group(device, layouts, &frame, &lights),
             draw_group: draw_group(device, layouts, &draws),
             frame,
@@ -157,21 +199,14 @@ impl FrameData {
         let view_proj = frame.camera.view_projection(frame.output.aspect());
         let mut bytes = Vec::new();
         let mut calls = Vec::new();
+        let mut flat_triangles = 0u64;
+        let max_groups = u64::from(device.limits().max_compute_workgroups_per_dimension);
         for draw in &frame.draws {
             if draw.mesh.validate().is_err() || draw.mesh.indices.is_empty() {
                 continue;
             }
             meshes.ensure(device, &layouts.mesh, &draw.mesh)?;
             let Some(buffers) = meshes.get(&draw.mesh) else { continue };
-            let offset = bytes.len() as u64;
-            let allowed = u64::from(u32::MAX);
-            let offset32 = u32::try_from(offset).map_err(|_| GpuError::LimitExceeded {
-                what: "draw uniforms (bytes)",
-                needed: offset,
-                allowed,
-            })?;
-            bytes.extend_from_slice(bytemuck::bytes_of(&DrawRaw::new(draw, view_proj)));
-            bytes.resize(align_up(bytes.len() as u64, self.draw_stride) as usize, 0);
             let key = PipelineKey {
                 mode: draw.shading,
                 cull: frame.cull_back_faces,
@@ -179,7 +214,27 @@ impl FrameData {
                 depth_only: false,
                 format,
             };
-            calls.push(DrawCall { key, mesh: draw.mesh.clone(), offset: offset32, vertex_count: buffers.vertex_count });
+            let offset = bytes.len() as u64;
+            let too_many = |what, needed| GpuError::LimitExceeded { what, needed, allowed: u32::MAX.into() };
+            let mut call = DrawCall {
+                key,
+                mesh: draw.mesh.clone(),
+                offset: u32::try_from(offset).map_err(|_| too_many("draw uniforms (bytes)", offset))?,
+                vertex_count: buffers.vertex_count,
+                flat_groups: (0, 0),
+            };
+            let mut raw = DrawRaw::new(draw, view_proj);
+            raw.triangle_count = call.vertex_count / 3;
+            if draw.shading == ShadingMode::Flat {
+                let triangles = u64::from(raw.triangle_count);
+                raw.flat_base = u32::try_from(flat_triangles)
+                    .map_err(|_| too_many("flat triangles per frame", flat_triangles + triangles))?;
+                flat_triangles += triangles;
+                call.flat_groups = dispatch_size(triangles, max_groups)?;
+            }
+            bytes.extend_from_slice(bytemuck::bytes_of(&raw));
+            bytes.resize(align_up(bytes.len() as u64, self.draw_stride) as usize, 0);
+            calls.push(call);
         }
         let needed = (bytes.len() as u64).max(self.draw_stride);
         let max = device.limits().max_buffer_size;
@@ -196,6 +251,22 @@ impl FrameData {
         if !bytes.is_empty() {
             queue.write_buffer(&self.draws, 0, &bytes);
         }
+        self.ensure_flat(device, layouts, flat_triangles)?;
         Ok(calls)
+    }
+
+    /// Grows the flat-colour buffer to hold `triangles` triangles.
+    fn ensure_flat(&mut self, device: &wgpu::Device, layouts: &Layouts, triangles: u64) -> Result<(), GpuError> {
+        let needed = triangles.max(1);
+        check_storage(device, "flat colours (bytes)", needed * FLAT_BYTES)?;
+        if needed > self.flat_capacity {
+            let limits = device.limits();
+            let max = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / FLAT_BYTES;
+            let capacity = needed.next_power_of_two().min(max).max(needed);
+            self.flat = buffer(device, "kappa flat colours", capacity * FLAT_BYTES, wgpu::BufferUsages::STORAGE);
+            self.flat_capacity = capacity;
+            (self.flat_read_group, self.flat_write_group) = flat_groups(device, layouts, &self.flat);
+        }
+        Ok(())
     }
 }

@@ -31,12 +31,19 @@ pub(crate) struct Layouts {
     pub draw: wgpu::BindGroupLayout,
     /// Group 2: a mesh's vertices and indices.
     pub mesh: wgpu::BindGroupLayout,
+    /// Group 3 of the render pipelines: the flat colours, read.
+    pub flat_read: wgpu::BindGroupLayout,
+    /// Group 3 of the flat-colour compute pipeline: the flat colours, written.
+    pub flat_write: wgpu::BindGroupLayout,
+    /// The layout of every render pipeline.
     pub pipeline: wgpu::PipelineLayout,
+    /// The layout of the flat-colour compute pipeline.
+    pub flat_pipeline: wgpu::PipelineLayout,
 }
 
 impl Layouts {
     pub fn new(device: &wgpu::Device) -> Layouts {
-        let vf = wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT;
+        let vf = wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT | wgpu::ShaderStages::COMPUTE;
         let frame = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("kappa frame"),
             entries: &[
@@ -48,17 +55,36 @@ impl Layouts {
             label: Some("kappa draw"),
             entries: &[entry(0, vf, wgpu::BufferBindingType::Uniform, true, size_of::<DrawRaw>() as u64)],
         });
-        let v = wgpu::ShaderStages::VERTEX;
+        let v = wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::COMPUTE;
         let mesh = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("kappa mesh"),
             entries: &[entry(0, v, READ_ONLY, false, 0), entry(1, v, READ_ONLY, false, 0)],
         });
+        let flat_read = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("kappa flat colours (read)"),
+            entries: &[entry(1, wgpu::ShaderStages::VERTEX, READ_ONLY, false, 0)],
+        });
+        let flat_write = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("kappa flat colours (write)"),
+            entries: &[entry(
+                0,
+                wgpu::ShaderStages::COMPUTE,
+                wgpu::BufferBindingType::Storage { read_only: false },
+                false,
+                0,
+            )],
+        });
         let pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("kappa render"),
-            bind_group_layouts: &[Some(&frame), Some(&draw), Some(&mesh)],
+            bind_group_layouts: &[Some(&frame), Some(&draw), Some(&mesh), Some(&flat_read)],
             immediate_size: 0,
         });
-        Layouts { frame, draw, mesh, pipeline }
+        let flat_pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("kappa flat colours"),
+            bind_group_layouts: &[Some(&frame), Some(&draw), Some(&mesh), Some(&flat_write)],
+            immediate_size: 0,
+        });
+        Layouts { frame, draw, mesh, flat_read, flat_write, pipeline, flat_pipeline }
     }
 }
 
@@ -80,6 +106,7 @@ pub(crate) struct PipelineKey {
 pub(crate) struct Pipelines {
     module: wgpu::ShaderModule,
     cache: HashMap<PipelineKey, wgpu::RenderPipeline>,
+    flat: Option<wgpu::ComputePipeline>,
     built: usize,
 }
 
@@ -89,7 +116,26 @@ pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth3
 impl Pipelines {
     pub fn new(device: &wgpu::Device) -> Pipelines {
         let module = crate::shaders::module(device, "kappa render", crate::shaders::render_source());
-        Pipelines { module, cache: HashMap::new(), built: 0 }
+        Pipelines { module, cache: HashMap::new(), flat: None, built: 0 }
+    }
+
+    /// The compute pipeline that lights flat triangles, built on first use.
+    pub fn ensure_flat(&mut self, device: &wgpu::Device, layouts: &Layouts) {
+        if self.flat.is_none() {
+            self.flat = Some(device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("cs_flat"),
+                layout: Some(&layouts.flat_pipeline),
+                module: &self.module,
+                entry_point: Some("cs_flat"),
+                compilation_options: Default::default(),
+                cache: None,
+            }));
+            self.built += 1;
+        }
+    }
+
+    pub fn flat(&self) -> Option<&wgpu::ComputePipeline> {
+        self.flat.as_ref()
     }
 
     /// How many pipelines were built so far.

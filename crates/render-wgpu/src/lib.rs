@@ -9,19 +9,22 @@
 //!   lighting against lighting-math's f64 reference, see [`Renderer::shade_points`]).
 //! - Lights are a storage buffer of [`LightRaw`] read in a loop: any number of lights (up to the
 //!   device's storage-binding size), no pipeline rebuilt when the count changes. Pipelines are
-//!   cached per (shading mode, culling, target format) and built once.
-//! - Vertices are pulled from storage buffers (one upload per mesh, kept while the mesh lives), so
-//!   flat triangles can be lit once from their three world-space corners, as raster-cpu does: the
-//!   face normal `cross(p1 − p0, p2 − p0)` in the mesh's winding (negated for mirrored draws) at
-//!   the centroid, with the mean vertex colour; no provoking vertex is involved (all three
-//!   vertices compute the same colour, interpolated `flat`).
+//!   cached per (shading mode, culling, mirroring, depth pre-pass, target format) and built once.
+//! - Vertices are pulled from storage buffers (one upload per mesh, kept while the mesh lives).
+//!   Flat triangles are lit once each, by a compute pass (`cs_flat`) before the render pass, as
+//!   raster-cpu lights them: the face normal `cross(p1 − p0, p2 − p0)` in the mesh's winding
+//!   (negated for mirrored draws) at the centroid, with the mean vertex colour; no provoking
+//!   vertex is involved. Gouraud and Phong draws are indexed, so each vertex is shaded about once.
+//! - Phong pixels are shaded once: a depth pre-pass of the Phong draws (`@invariant` positions),
+//!   then shading with the depth test "equal", like raster-cpu's resolve-then-shade tiles.
 //! - Headless renders go to an `Rgba32Float` target and a `Depth32Float` depth buffer, both read
 //!   back (rows padded to [`wgpu::COPY_BYTES_PER_ROW_ALIGNMENT`]); the 8-bit image is encoded on
 //!   the CPU by `material::Encoding`, the encoder raster-cpu uses, and [`material::Rendered`]
 //!   carries the linear colour and the depth too.
 //! - Conventions are raster-cpu's (and the GPU's): pixel centres at half-integers, top-left fill
-//!   rule, depth 0..1 with a less test, counter-clockwise front faces, mirrored transforms swap
-//!   the winding.
+//!   rule, depth 0..1 with a less test, counter-clockwise front faces (clockwise for mirrored
+//!   transforms, which so keep their front faces).
+//! - Non-finite vertices are left to the GPU's clipper (raster-cpu drops such triangles).
 //! - Nothing panics on a frame: wgpu's errors go to an uncaptured-error handler and come back as
 //!   [`GpuError`], as does a lost device; limits are checked before they are hit.
 //!

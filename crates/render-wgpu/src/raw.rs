@@ -35,7 +35,7 @@ pub struct LightRaw {
     pub att_b: f32,
     /// Classic attenuation: k_q.
     pub att_c: f32,
-    /// Classic cone: cos cutoff; smooth cone: cos outer.
+    /// Classic cone: 1 − cos cutoff; smooth cone: cos outer.
     pub cone_a: f32,
     /// Classic cone: the exponent; smooth cone: 1/max(cos inner − cos outer, 0.001).
     pub cone_b: f32,
@@ -51,8 +51,24 @@ fn cos_deg(deg: f32) -> f64 {
     if deg == 90.0 { 0.0 } else { (deg as f64).to_radians().cos() }
 }
 
+/// 1 − cos of an angle in degrees, as 2·sin²(θ/2) in f64, 1 at 90° (as lighting-math prepares it).
+fn one_minus_cos_deg(deg: f32) -> f64 {
+    if deg == 90.0 { 1.0 } else { 2.0 * ((deg as f64).to_radians() * 0.5).sin().powi(2) }
+}
+
+/// `v` normalised in f64 and rounded to f32; `None` for a zero or non-finite vector.
+fn unit(v: Vec3) -> Option<Vec3> {
+    let d = v.as_dvec3();
+    let m = d.abs().max_element();
+    if !d.is_finite() || m == 0.0 {
+        return None;
+    }
+    Some((d / m).normalize().as_vec3())
+}
+
 impl LightRaw {
-    /// The shader layout of `light`.
+    /// The shader layout of `light`. A light with a zero or non-finite direction, or a
+    /// non-finite position, lights nothing (its colours are zero), as in lighting-math.
     pub fn from_light(light: &Light) -> LightRaw {
         let mut raw = LightRaw {
             ambient: light.ambient.to_array(),
@@ -60,11 +76,18 @@ impl LightRaw {
             specular: light.specular.to_array(),
             ..LightRaw::default()
         };
+        let mut usable = light.position().is_none_or(|p| p.is_finite());
+        let mut dir = |d: Vec3| {
+            unit(d).unwrap_or_else(|| {
+                usable = false;
+                Vec3::NEG_Y
+            })
+        };
         match light.kind {
             LightKind::Ambient => raw.kind = 0,
             LightKind::Directional { direction } => {
                 raw.kind = 1;
-                raw.direction = (-direction).to_array();
+                raw.direction = (-dir(direction)).to_array();
             }
             LightKind::Point { position, attenuation } => {
                 raw.kind = 2;
@@ -74,10 +97,13 @@ impl LightRaw {
             LightKind::Spot { position, direction, attenuation, cone } => {
                 raw.kind = 3;
                 raw.position = position.to_array();
-                raw.direction = direction.to_array();
+                raw.direction = dir(direction).to_array();
                 raw.set_attenuation(attenuation);
                 raw.set_cone(cone);
             }
+        }
+        if !usable {
+            (raw.ambient, raw.diffuse, raw.specular, raw.position) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
         }
         raw
     }
@@ -100,8 +126,9 @@ impl LightRaw {
         match c {
             Cone::Classic { cutoff_deg, exponent } => {
                 self.cone = 0;
-                self.cone_a = cos_deg(cutoff_deg) as f32;
-                self.cone_b = exponent;
+                self.cone_a = one_minus_cos_deg(cutoff_deg) as f32;
+                // Negative and NaN exponents (invalid input) count as 0, as in lighting-math.
+                self.cone_b = exponent.max(0.0);
             }
             Cone::Smooth { inner_deg, outer_deg } => {
                 let (ci, co) = (cos_deg(inner_deg), cos_deg(outer_deg));
@@ -152,7 +179,8 @@ impl ShadingRaw {
         ShadingRaw {
             eye_position: eye.position.to_array(),
             light_count,
-            eye_backward: eye.backward.to_array(),
+            // Normalised in f64 (+Z where zero or non-finite), as lighting-math prepares the eye.
+            eye_backward: unit(eye.backward).unwrap_or(Vec3::Z).to_array(),
             specular_model: match options.specular {
                 Specular::Phong => 0,
                 Specular::Blinn => 1,
@@ -214,16 +242,16 @@ pub struct DrawRaw {
     pub mirrored: u32,
     /// m_s.
     pub specular: [f32; 3],
-    /// Padding.
-    pub pad0: u32,
+    /// Flat draws: the index of the draw's first triangle in the flat-colour buffer.
+    pub flat_base: u32,
     /// m_e.
     pub emissive: [f32; 3],
-    /// Padding.
-    pub pad1: u32,
+    /// The number of triangles.
+    pub triangle_count: u32,
 }
 
 impl DrawRaw {
-    /// The uniform of `draw` seen through `view_proj`.
+    /// The uniform of `draw` seen through `view_proj` (`flat_base` and `triangle_count` zero).
     pub fn new(draw: &Draw, view_proj: Mat4) -> DrawRaw {
         let s: &Surface = draw.material.surface();
         let nm = draw.normal_matrix();
@@ -233,13 +261,13 @@ impl DrawRaw {
             model: draw.transform.to_cols_array_2d(),
             normal: [col(nm.x_axis), col(nm.y_axis), col(nm.z_axis)],
             ambient: s.ambient.to_array(),
-            shininess: s.shininess,
+            shininess: s.shininess.max(0.0),
             diffuse: s.diffuse.to_array(),
             mirrored: u32::from(draw.mirrored()),
             specular: s.specular.to_array(),
-            pad0: 0,
+            flat_base: 0,
             emissive: s.emissive.to_array(),
-            pad1: 0,
+            triangle_count: 0,
         }
     }
 }
@@ -318,7 +346,9 @@ mod tests {
     fn cones_are_prepared_in_f64() {
         let spot = Light::spot(Vec3::ZERO, Vec3::NEG_Y, Vec3::ONE, 1.0);
         let r = LightRaw::from_light(&spot.with_cone(Cone::Classic { cutoff_deg: 90.0, exponent: 2.0 }));
-        assert_eq!((r.kind, r.cone, r.cone_a, r.cone_b), (3, 0, 0.0, 2.0));
+        assert_eq!((r.kind, r.cone, r.cone_a, r.cone_b), (3, 0, 1.0, 2.0));
+        let r = LightRaw::from_light(&spot.with_cone(Cone::Classic { cutoff_deg: 0.0, exponent: -1.0 }));
+        assert_eq!((r.cone_a, r.cone_b), (0.0, 0.0));
         let r = LightRaw::from_light(&spot.with_cone(Cone::Smooth { inner_deg: 30.0, outer_deg: 30.0 }));
         assert_eq!(r.cone_b, 1000.0);
         assert_eq!(r.cone_a, (30f64.to_radians().cos()) as f32);
@@ -328,6 +358,11 @@ mod tests {
         assert_eq!((r.attenuation, r.att_a), (2, (1.0f64 / 3.0) as f32));
         let d = LightRaw::from_light(&Light::directional(Vec3::NEG_Y, Vec3::ONE, 1.0));
         assert_eq!((d.kind, d.direction), (1, [0.0, 1.0, 0.0]));
+        let mut broken = Light::directional(Vec3::NEG_Y, Vec3::ONE, 1.0);
+        broken.kind = LightKind::Directional { direction: Vec3::ZERO };
+        assert_eq!(LightRaw::from_light(&broken).diffuse, [0.0; 3], "a zero direction lights nothing");
+        let far = Light::point(Vec3::new(f32::INFINITY, 0.0, 0.0), Vec3::ONE, 1.0);
+        assert_eq!(LightRaw::from_light(&far).specular, [0.0; 3], "a non-finite position lights nothing");
     }
 
     #[test]

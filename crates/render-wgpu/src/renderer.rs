@@ -181,8 +181,10 @@ impl Renderer {
         let calls = self.data.write_draws(device, queue, &self.layouts, &mut self.meshes, frame, format)?;
         for call in &calls {
             self.pipelines.ensure(device, &self.layouts, call.key);
-            if call.key.mode == ShadingMode::Phong {
-                self.pipelines.ensure(device, &self.layouts, depth_key(call.key));
+            match call.key.mode {
+                ShadingMode::Phong => self.pipelines.ensure(device, &self.layouts, depth_key(call.key)),
+                ShadingMode::Flat => self.pipelines.ensure_flat(device, &self.layouts),
+                ShadingMode::Gouraud => {}
             }
         }
         self.gpu.take_errors()?;
@@ -197,6 +199,7 @@ impl Renderer {
         depth: &wgpu::TextureView,
         background: wgpu::Color,
     ) {
+        self.light_flat_triangles(encoder, calls);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("kappa frame"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -213,12 +216,33 @@ impl Renderer {
             ..Default::default()
         });
         pass.set_bind_group(0, &self.data.frame_group, &[]);
+        pass.set_bind_group(3, &self.data.flat_read_group, &[]);
         // Depth of the Phong draws first, so that their pixels are shaded once.
         for call in calls.iter().filter(|c| c.key.mode == ShadingMode::Phong) {
             self.draw_call(&mut pass, call, depth_key(call.key));
         }
         for call in calls {
             self.draw_call(&mut pass, call, call.key);
+        }
+    }
+
+    /// The compute pass that lights every flat triangle once, before the render pass.
+    fn light_flat_triangles(&self, encoder: &mut wgpu::CommandEncoder, calls: &[DrawCall]) {
+        let Some(pipeline) = self.pipelines.flat() else { return };
+        let mut flat = calls.iter().filter(|c| c.key.mode == ShadingMode::Flat).peekable();
+        if flat.peek().is_none() {
+            return;
+        }
+        let mut pass = encoder
+            .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("kappa flat"), timestamp_writes: None });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &self.data.frame_group, &[]);
+        pass.set_bind_group(3, &self.data.flat_write_group, &[]);
+        for call in flat {
+            let Some(mesh) = self.meshes.get(&call.mesh) else { continue };
+            pass.set_bind_group(1, &self.data.draw_group, &[call.offset]);
+            pass.set_bind_group(2, &mesh.bind_group, &[]);
+            pass.dispatch_workgroups(call.flat_groups.0, call.flat_groups.1, 1);
         }
     }
 

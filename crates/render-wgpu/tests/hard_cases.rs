@@ -1,8 +1,16 @@
 //! The WGSL lighting function (through the compute pass) on lighting-math's numerical hard
 //! cases, against the f64 reference `Lighting::shade_f64`: no NaN, and the same tolerance the
 //! CPU f32 path (`Lighting::shade`) meets on the very same inputs.
+//!
+//! Two suites: lighting-math's own hard cases with their stated per-case tolerances (its
+//! `tests/common`, included by path so that both backends are held to the very same cases), and
+//! this crate's grid over every reflection model with one normwise tolerance.
 
 mod common;
+
+/// lighting-math's hard cases and tolerances (`crates/lighting-math/tests/common`).
+#[path = "../../lighting-math/tests/common/mod.rs"]
+mod lighting_math_cases;
 
 use glam::{DVec3, Vec3};
 use lighting_math::{
@@ -276,6 +284,20 @@ fn cases() -> Vec<Case> {
         points: grid(&mut rng, 1.0, &[16.0]),
     });
 
+    // Overflow: huge colours saturate at f32::MAX; an offset beyond f32's range is out of reach.
+    let huge = Vec3::splat(1e38);
+    cases.push(Case {
+        name: "overflow",
+        lights: vec![
+            Light::point(Vec3::new(0.0, 0.0, 2.0), Vec3::ONE, 1.0).with_colors(huge, huge * 3.0, huge),
+            Light::directional(Vec3::NEG_Z, Vec3::ONE, 1.0).with_colors(huge, huge, huge),
+            Light::point(Vec3::new(3e38, 0.0, 0.0), Vec3::ONE, 1.0),
+        ],
+        options: LightingOptions { global_ambient: huge, ..LightingOptions::default() },
+        eye,
+        points: vec![point(Vec3::ZERO, Vec3::Z, s), point(Vec3::new(-3e38, 0.0, 0.0), Vec3::Z, s)],
+    });
+
     // Denormal offsets of the position and the light.
     let tiny = Vec3::new(1e-39, -2e-39, 3e-40);
     cases.push(Case {
@@ -348,4 +370,56 @@ fn hard_cases_match_the_f64_reference() {
         failures.len(),
         failures.join("\n")
     );
+}
+
+/// |x − ref| / (rel·|ref| + abs·scale), lighting-math's tolerance ratio (≤ 1 passes).
+fn ratio(x: f64, r: f64, scale: f64, tol: lighting_math_cases::Tol) -> f64 {
+    let e = if x.is_finite() { (x - r).abs() } else { f64::INFINITY };
+    let bound = tol.rel * r.abs() + tol.abs * scale;
+    if e == 0.0 {
+        0.0
+    } else if bound > 0.0 {
+        e / bound
+    } else {
+        f64::INFINITY
+    }
+}
+
+#[test]
+fn lighting_math_hard_cases_within_their_tolerances() {
+    use lighting_math_cases::{cases, comps, reference};
+    let Some(mut gpu) = common::gpu("lighting-math hard cases") else { return };
+    let all = cases::all();
+    assert!(all.len() > 20, "lighting-math's hard cases were not found");
+    let mut failures = Vec::new();
+    eprintln!("{:<40} {:>10} {:>10}  (tolerance ratio, <= 1 passes)", "lighting-math case", "cpu f32", "wgsl");
+    for case in &all {
+        let l = &case.lighting;
+        let points: Vec<ShadeInput> = case
+            .points
+            .iter()
+            .map(|p| ShadeInput { position: p.position, normal: p.normal, back_facing: p.back, surface: case.surface })
+            .collect();
+        let got = gpu.shade_points(l.lights(), l.options(), l.eye(), &points).expect("shade_points");
+        let refs = reference(case);
+        let scale = refs.iter().flat_map(comps).map(|c| c.max_element()).fold(0.0f64, f64::max).max(f64::MIN_POSITIVE);
+        let (mut cpu_worst, mut gpu_worst) = (0.0f64, 0.0f64);
+        for ((p, g), r) in case.points.iter().zip(&got).zip(&refs) {
+            let c = l.shade(p.position, p.normal, p.back, &case.surface);
+            for (k, rv) in comps(r).iter().enumerate() {
+                for ch in 0..3 {
+                    cpu_worst = cpu_worst.max(ratio(terms_f64(&c)[k][ch], rv[ch], scale, case.tol));
+                    gpu_worst = gpu_worst.max(ratio(terms_f64(g)[k][ch], rv[ch], scale, case.tol));
+                }
+            }
+            if !finite(g) {
+                failures.push(format!("{}: non-finite GPU result {g:?}", case.name));
+            }
+        }
+        eprintln!("{:<40} {cpu_worst:>10.3} {gpu_worst:>10.3}", case.name);
+        if gpu_worst > 1.0 {
+            failures.push(format!("{}: GPU at {gpu_worst:.3} of the tolerance {:?}", case.name, case.tol));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -36,7 +36,7 @@ fn pipelines_are_built_once_whatever_the_light_count() {
     let Some(mut gpu) = common::gpu("pipelines") else { return };
     let mesh = Arc::new(sphere(1.0, 24, 12));
     let mut last = None;
-    for (i, n) in [0usize, 1, 7, 300, 5000, 3].into_iter().enumerate() {
+    for n in [0usize, 1, 7, 300, 5000, 3] {
         let r = gpu.render(&frame(64, 48, ring_of_lights(n), &mesh, ShadingMode::Phong)).expect("render");
         // Phong: the shading pipeline and its depth pre-pass.
         assert_eq!(gpu.pipelines_built(), 2, "{n} lights rebuilt a pipeline");
@@ -48,12 +48,13 @@ fn pipelines_are_built_once_whatever_the_light_count() {
     for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Flat] {
         gpu.render(&frame(64, 48, ring_of_lights(2), &mesh, mode)).expect("render");
     }
-    assert_eq!(gpu.pipelines_built(), 4, "one pipeline per shading mode");
+    // Flat: its render pipeline and the compute pipeline lighting its triangles.
+    assert_eq!(gpu.pipelines_built(), 5, "one pipeline per shading mode");
     let mut culled = frame(64, 48, ring_of_lights(2), &mesh, ShadingMode::Flat);
     culled.cull_back_faces = true;
     gpu.render(&culled).expect("render");
     gpu.render(&culled).expect("render");
-    assert_eq!(gpu.pipelines_built(), 5, "culling is a variant, built once");
+    assert_eq!(gpu.pipelines_built(), 6, "culling is a variant, built once");
 }
 
 #[test]

@@ -125,11 +125,11 @@ fn gather_lights(world: &World, visible: &[Visible], report: &mut GatherReport) 
             report.invalid.push(skipped(world, e, format!("invalid light in world space: {err}")));
             continue;
         }
-        if let (Some(range), Some(p)) = (light.range(), light.position()) {
-            if !visible.iter().any(|v| v.bounds.distance_to(p) <= range) {
-                report.dropped_lights.push(skipped(world, e, format!("range {range} reaches no visible draw")));
-                continue;
-            }
+        if let (Some(range), Some(p)) = (light.range(), light.position())
+            && !visible.iter().any(|v| v.bounds.distance_to(p) <= range)
+        {
+            report.dropped_lights.push(skipped(world, e, format!("range {range} reaches no visible draw")));
+            continue;
         }
         lights.push(light);
     }

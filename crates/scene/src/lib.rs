@@ -62,14 +62,14 @@ pub mod spawn;
 
 pub use bounds::{Aabb, Frustum};
 pub use components::{
-    set_parent, ActiveCamera, GlobalTransform, HierarchyError, LightSource, MeshHandle, Name, Parent, Shading,
-    Transform,
+    ActiveCamera, GlobalTransform, HierarchyError, LightSource, MeshHandle, Name, Parent, Shading, Transform,
+    set_parent,
 };
 pub use error::{ErrorKind, LoadError};
-pub use gather::{build_frame, gather_frame, light_to_world, FrameSettings};
-pub use gltf::{load_gltf, load_gltf_slice, GltfAsset, GltfReport};
-pub use propagate::{propagate_transforms, HierarchyReport};
+pub use gather::{FrameSettings, build_frame, gather_frame, light_to_world};
+pub use gltf::{GltfAsset, GltfReport, load_gltf, load_gltf_slice};
+pub use propagate::{HierarchyReport, propagate_transforms};
 pub use report::{GatherReport, LightCounts, Skipped};
-pub use scene::{default_lights, frame_bounds, CameraSource, LoadReport, Scene};
-pub use scene_file::{parse_scene, SceneFile};
-pub use spawn::{spawn_asset, SpawnOptions};
+pub use scene::{CameraSource, LoadReport, Scene, default_lights, frame_bounds};
+pub use scene_file::{SceneFile, parse_scene};
+pub use spawn::{SpawnOptions, spawn_asset};

@@ -10,12 +10,12 @@ use std::path::{Path, PathBuf};
 use crate::bounds::Aabb;
 use crate::components::{ActiveCamera, LightSource, MeshHandle, Name};
 use crate::error::{ErrorKind, LoadError};
-use crate::gather::{build_frame, FrameSettings};
-use crate::gltf::{load_gltf, GltfAsset, GltfReport};
+use crate::gather::{FrameSettings, build_frame};
+use crate::gltf::{GltfAsset, GltfReport, load_gltf};
 use crate::report::GatherReport;
-use crate::scene_file::{parse_scene, SceneFile};
-use crate::spawn::{spawn_asset, SpawnOptions};
-use crate::{propagate_transforms, GlobalTransform};
+use crate::scene_file::{SceneFile, parse_scene};
+use crate::spawn::{SpawnOptions, spawn_asset};
+use crate::{GlobalTransform, propagate_transforms};
 
 /// Where the camera came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,15 +69,20 @@ pub fn frame_bounds(bounds: Aabb, fov_y_deg: f32, aspect: f32) -> Camera {
     let half_x = (half_y.tan() * aspect).atan();
     let dist = radius / half_y.min(half_x).sin() * 1.05;
     let eye = center + Vec3::new(0.35, 0.3, 1.0).normalize() * dist;
-    Camera { eye, target: center, up: Vec3::Y, fov_y_deg, near: (dist - radius).max(dist * 1e-3) * 0.9, far: (dist + radius) * 1.1 }
+    Camera {
+        eye,
+        target: center,
+        up: Vec3::Y,
+        fov_y_deg,
+        near: (dist - radius).max(dist * 1e-3) * 0.9,
+        far: (dist + radius) * 1.1,
+    }
 }
 
 fn world_bounds(world: &mut World) -> Option<Aabb> {
     propagate_transforms(world);
     let mut q = world.query::<(&MeshHandle, Option<&GlobalTransform>)>();
-    q.iter()
-        .filter_map(|(h, g)| h.bounds()?.transformed(g.map_or(Mat4::IDENTITY, |g| g.0)))
-        .reduce(Aabb::union)
+    q.iter().filter_map(|(h, g)| h.bounds()?.transformed(g.map_or(Mat4::IDENTITY, |g| g.0))).reduce(Aabb::union)
 }
 
 fn has_camera(world: &World) -> bool {
@@ -87,7 +92,12 @@ fn has_camera(world: &World) -> bool {
 impl Scene {
     /// An empty world with the default settings.
     pub fn new() -> Scene {
-        let report = LoadReport { file: PathBuf::new(), gltf: Vec::new(), camera: CameraSource::Framed, default_lights_added: false };
+        let report = LoadReport {
+            file: PathBuf::new(),
+            gltf: Vec::new(),
+            camera: CameraSource::Framed,
+            default_lights_added: false,
+        };
         Scene { world: World::new(), settings: FrameSettings::default(), report }
     }
 
@@ -122,7 +132,8 @@ impl Scene {
 
     /// Loads a scene file (see [`crate::scene_file`]).
     pub fn from_scene_file(path: &Path) -> Result<Scene, LoadError> {
-        let text = std::fs::read_to_string(path).map_err(|e| LoadError::new(path, ErrorKind::Io, "", format!("cannot read: {e}")))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| LoadError::new(path, ErrorKind::Io, "", format!("cannot read: {e}")))?;
         let file = parse_scene(&text, path)?;
         Scene::from_parsed(&file, path)
     }
@@ -131,7 +142,12 @@ impl Scene {
     pub fn from_parsed(file: &SceneFile, path: &Path) -> Result<Scene, LoadError> {
         let mut scene = Scene::new();
         scene.report.file = path.to_path_buf();
-        scene.settings = FrameSettings { output: file.output, lighting: file.lighting, cull_back_faces: file.cull_back_faces, shading: file.shading };
+        scene.settings = FrameSettings {
+            output: file.output,
+            lighting: file.lighting,
+            cull_back_faces: file.cull_back_faces,
+            shading: file.shading,
+        };
         for (i, l) in file.lights.iter().enumerate() {
             scene.world.spawn((LightSource(*l), Name(format!("light[{i}]"))));
         }
@@ -140,13 +156,26 @@ impl Scene {
             let place = format!("object[{i}].mesh");
             let ext = obj.mesh.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
             if !matches!(ext.as_deref(), Some("gltf") | Some("glb")) {
-                return Err(LoadError::new(path, ErrorKind::Field, place, format!("`{}` is not a .gltf or .glb file", obj.mesh.display())));
+                return Err(LoadError::new(
+                    path,
+                    ErrorKind::Field,
+                    place,
+                    format!("`{}` is not a .gltf or .glb file", obj.mesh.display()),
+                ));
             }
             if !cache.contains_key(&obj.mesh) {
                 if !obj.mesh.is_file() {
-                    return Err(LoadError::new(path, ErrorKind::Field, place, format!("cannot read `{}`: no such file", obj.mesh.display())));
+                    return Err(LoadError::new(
+                        path,
+                        ErrorKind::Field,
+                        place,
+                        format!("cannot read `{}`: no such file", obj.mesh.display()),
+                    ));
                 }
-                let asset = load_gltf(&obj.mesh)?;
+                let asset = load_gltf(&obj.mesh).map_err(|mut e| {
+                    e.reason = format!("{} (the mesh of object[{i}] in {})", e.reason, path.display());
+                    e
+                })?;
                 scene.report.gltf.push((obj.mesh.clone(), asset.report.clone()));
                 cache.insert(obj.mesh.clone(), asset);
             }
@@ -201,7 +230,8 @@ impl Scene {
     /// Shades every draw with `mode`: sets the default and removes per-object overrides.
     pub fn force_shading(&mut self, mode: material::ShadingMode) {
         self.settings.shading = mode;
-        let with: Vec<hecs::Entity> = self.world.query::<(hecs::Entity, &crate::Shading)>().iter().map(|(e, _)| e).collect();
+        let with: Vec<hecs::Entity> =
+            self.world.query::<(hecs::Entity, &crate::Shading)>().iter().map(|(e, _)| e).collect();
         for e in with {
             let _ = self.world.remove_one::<crate::Shading>(e);
         }

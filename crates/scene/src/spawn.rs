@@ -3,7 +3,7 @@
 use hecs::{Entity, World};
 use material::{Material, ShadingMode};
 
-use crate::components::{set_parent, LightSource, Name, Shading, Transform};
+use crate::components::{LightSource, Name, Shading, Transform, set_parent};
 use crate::gltf::GltfAsset;
 
 /// Per-object overrides applied while spawning (a scene file's `[[object]]` fields).

@@ -31,6 +31,7 @@ const CASES: &[(&str, ErrorKind, &str, &str)] = &[
     ("nan_position.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "POSITION: element 1 is not finite"),
     ("required_extension.gltf", ErrorKind::Gltf, "", "KHR_draco_mesh_compression\": Unsupported extension"),
     ("spot_cone_too_wide.gltf", ErrorKind::Gltf, "KHR_lights_punctual.lights[0]", "outer_deg"),
+    ("camera_fov_too_wide.gltf", ErrorKind::Gltf, "cameras[0]", "yfov 4 is not in (0, π)"),
     ("no_scene.gltf", ErrorKind::Gltf, "scenes", "no scene"),
     ("bad_node_index.gltf", ErrorKind::Gltf, "", "invalid glTF"),
     ("triangles_not_multiple_of_3.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "not a multiple of 3"),

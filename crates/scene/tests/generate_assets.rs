@@ -75,7 +75,8 @@ fn torus(major: f32, minor: f32, seg: usize, sides: usize) -> Prim {
 /// A unit cube with 24 vertices (4 per face), no normals (the loader computes them), and a
 /// vertex colour per face.
 fn cube() -> Prim {
-    let faces: [([f32; 3], [f32; 3], [f32; 3], [f32; 4]); 6] = [
+    type Face = ([f32; 3], [f32; 3], [f32; 3], [f32; 4]);
+    let faces: [Face; 6] = [
         ([1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [0.9, 0.2, 0.2, 1.0]),
         ([-1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [0.2, 0.9, 0.9, 1.0]),
         ([0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.2, 0.9, 0.2, 1.0]),
@@ -87,12 +88,23 @@ fn cube() -> Prim {
     for (n, u, v, c) in faces {
         let base = positions.len() as u8;
         for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-            positions.push([0.5 * (n[0] + a * u[0] + b * v[0]), 0.5 * (n[1] + a * u[1] + b * v[1]), 0.5 * (n[2] + a * u[2] + b * v[2])]);
+            positions.push([
+                0.5 * (n[0] + a * u[0] + b * v[0]),
+                0.5 * (n[1] + a * u[1] + b * v[1]),
+                0.5 * (n[2] + a * u[2] + b * v[2]),
+            ]);
             colors.push(c);
         }
         idx.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
     }
-    Prim { positions, colors: Some(colors), colors_u8: true, indices: Some(Indices::U8(idx)), mode: 4, ..Prim::default() }
+    Prim {
+        positions,
+        colors: Some(colors),
+        colors_u8: true,
+        indices: Some(Indices::U8(idx)),
+        mode: 4,
+        ..Prim::default()
+    }
 }
 
 fn node(name: &str, mesh: Option<usize>) -> Node {
@@ -115,21 +127,22 @@ fn single(prim: Prim, material: Option<&str>) -> Doc {
 /// A small room: a floor, a sphere and a cube, lit by one of each KHR light type, with a
 /// perspective camera. Lights sit on rotated and translated nodes, to test world-space mapping.
 fn lights_doc() -> Doc {
-    let mut doc = Doc::default();
     let mut floor = plane(8);
     floor.material = Some(0);
     let mut ball = sphere(16, 32);
     ball.material = Some(1);
-    doc.meshes = vec![vec![floor], vec![ball]];
+    let mut doc = Doc { meshes: vec![vec![floor], vec![ball]], ..Doc::default() };
     doc.materials.push(r#"{"name":"floor","pbrMetallicRoughness":{"baseColorFactor":[0.8,0.8,0.8,1.0],"metallicFactor":0.0,"roughnessFactor":0.9}}"#.into());
     doc.materials.push(r#"{"name":"gold","pbrMetallicRoughness":{"baseColorFactor":[1.0,0.766,0.336,1.0],"metallicFactor":1.0,"roughnessFactor":0.3}}"#.into());
     doc.lights = vec![
-        r#"{"name":"key","type":"point","color":[1.0,0.9,0.8],"intensity":6.0,"range":8.0}"#.into(),
-        r#"{"name":"fill","type":"point","color":[0.3,0.4,1.0],"intensity":2.0}"#.into(),
-        r#"{"name":"spot","type":"spot","color":[1.0,1.0,1.0],"intensity":10.0,"spot":{"innerConeAngle":0.2,"outerConeAngle":0.5}}"#.into(),
+        r#"{"name":"key","type":"point","color":[1.0,0.9,0.8],"intensity":3.0,"range":8.0}"#.into(),
+        r#"{"name":"fill","type":"point","color":[0.3,0.4,1.0],"intensity":1.0}"#.into(),
+        r#"{"name":"spot","type":"spot","color":[1.0,1.0,1.0],"intensity":4.0,"spot":{"innerConeAngle":0.2,"outerConeAngle":0.5}}"#.into(),
         r#"{"name":"sun","type":"directional","color":[1.0,1.0,0.9],"intensity":0.3}"#.into(),
     ];
-    doc.cameras.push(r#"{"type":"perspective","perspective":{"yfov":0.8,"znear":0.1,"zfar":50.0,"aspectRatio":1.333}}"#.into());
+    doc.cameras.push(
+        r#"{"type":"perspective","perspective":{"yfov":0.8,"znear":0.1,"zfar":50.0,"aspectRatio":1.333}}"#.into(),
+    );
     let mut floor_n = node("floor", Some(0));
     floor_n.scale = Some([6.0, 1.0, 6.0]);
     let mut ball_n = node("ball", Some(1));
@@ -162,14 +175,24 @@ fn lights_doc() -> Doc {
 /// root uses a matrix.
 fn primitives_doc() -> Doc {
     let quad = vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]];
-    let strip = Prim { positions: quad.clone(), normals: Some(vec![[0.0, 0.0, 1.0]; 4]), indices: Some(Indices::U8(vec![0, 1, 2, 3])), mode: 5, ..Prim::default() };
+    let strip = Prim {
+        positions: quad.clone(),
+        normals: Some(vec![[0.0, 0.0, 1.0]; 4]),
+        indices: Some(Indices::U8(vec![0, 1, 2, 3])),
+        mode: 5,
+        ..Prim::default()
+    };
     let fan_pos = vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [-1.0, 1.0, 0.0]];
     let fan = Prim { positions: fan_pos, mode: 6, ..Prim::default() };
-    let list = Prim { positions: quad.clone(), indices: Some(Indices::U32(vec![0, 1, 2, 2, 1, 3])), mode: 4, ..Prim::default() };
+    let list = Prim {
+        positions: quad.clone(),
+        indices: Some(Indices::U32(vec![0, 1, 2, 2, 1, 3])),
+        mode: 4,
+        ..Prim::default()
+    };
     let points = Prim { positions: quad.clone(), mode: 0, ..Prim::default() };
     let lines = Prim { positions: quad, mode: 1, ..Prim::default() };
-    let mut doc = Doc::default();
-    doc.meshes = vec![vec![strip, fan], vec![list, points, lines]];
+    let mut doc = Doc { meshes: vec![vec![strip, fan], vec![list, points, lines]], ..Doc::default() };
     let mut root = node("root", None);
     // Translate by (10, 0, 0) and scale by 2, as a column-major matrix.
     root.matrix = Some([2.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 10.0, 0.0, 0.0, 1.0]);
@@ -185,14 +208,17 @@ fn primitives_doc() -> Doc {
 
 fn expected_files() -> Vec<(&'static str, Vec<u8>)> {
     let metal = |c: &str, m: f32, r: f32| {
-        format!(r#"{{"pbrMetallicRoughness":{{"baseColorFactor":{c},"metallicFactor":{m:?},"roughnessFactor":{r:?}}}}}"#)
+        format!(
+            r#"{{"pbrMetallicRoughness":{{"baseColorFactor":{c},"metallicFactor":{m:?},"roughnessFactor":{r:?}}}}}"#
+        )
     };
     let mut files = Vec::new();
     let (j, _) = writer::write(&single(sphere(24, 48), Some(&metal("[0.8,0.8,0.8,1.0]", 0.0, 0.5))), Buffer::Embedded);
     files.push(("sphere.gltf", j.into_bytes()));
     let (j, _) = writer::write(&single(plane(16), None), Buffer::Embedded);
     files.push(("plane.gltf", j.into_bytes()));
-    let (j, b) = writer::write(&single(torus(1.0, 0.35, 64, 24), Some(&metal("[0.9,0.6,0.2,1.0]", 0.0, 0.4))), Buffer::Glb);
+    let (j, b) =
+        writer::write(&single(torus(1.0, 0.35, 64, 24), Some(&metal("[0.9,0.6,0.2,1.0]", 0.0, 0.4))), Buffer::Glb);
     files.push(("torus.glb", writer::glb(&j, &b)));
     let (j, b) = writer::write(&single(cube(), None), Buffer::External("cube.bin"));
     files.push(("cube.gltf", j.into_bytes()));

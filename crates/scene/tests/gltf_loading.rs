@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 use lighting_math::{Attenuation, Cone, LightKind};
-use scene::{load_gltf, GltfAsset, Scene};
+use scene::{GltfAsset, Scene, load_gltf};
 use std::path::{Path, PathBuf};
 
 fn model(name: &str) -> PathBuf {
@@ -179,7 +179,7 @@ fn khr_lights_map_kind_colour_range_and_cone() {
     assert_eq!(lights.len(), 4);
     let LightKind::Point { attenuation, .. } = lights[0].kind else { panic!() };
     assert_eq!(attenuation, Attenuation::Range { range: 8.0 });
-    assert!(close(lights[0].diffuse, Vec3::new(6.0, 5.4, 4.8)) && lights[0].ambient == Vec3::ZERO);
+    assert!(close(lights[0].diffuse, Vec3::new(3.0, 2.7, 2.4)) && lights[0].ambient == Vec3::ZERO);
     let LightKind::Point { attenuation, .. } = lights[1].kind else { panic!() };
     assert_eq!(attenuation, Attenuation::Classic { constant: 0.0, linear: 0.0, quadratic: 1.0 }, "no range: 1/d²");
     let LightKind::Spot { cone, .. } = lights[2].kind else { panic!() };
@@ -222,7 +222,6 @@ fn a_model_without_lights_gets_default_lights_and_a_framing_camera() {
     scene.set_size(400, 1600);
     let (tall, _) = scene.frame();
     assert!(tall.camera.eye.length() > 1.5 * before, "{} vs {before}", tall.camera.eye.length());
-
 }
 
 #[test]

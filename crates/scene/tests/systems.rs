@@ -5,8 +5,8 @@ use hecs::World;
 use lighting_math::{Attenuation, Cone, Light, LightKind};
 use material::{Camera, Material, Mesh, ShadingMode};
 use scene::{
-    build_frame, gather_frame, propagate_transforms, set_parent, ActiveCamera, FrameSettings, GlobalTransform,
-    HierarchyError, HierarchyReport, LightCounts, LightSource, MeshHandle, Name, Parent, Shading, Transform,
+    ActiveCamera, FrameSettings, GlobalTransform, HierarchyError, HierarchyReport, LightCounts, LightSource,
+    MeshHandle, Name, Parent, Shading, Transform, build_frame, gather_frame, propagate_transforms, set_parent,
 };
 use std::f32::consts::FRAC_PI_2;
 
@@ -56,7 +56,7 @@ fn deep_hierarchies_do_not_overflow_the_stack() {
     let mut w = World::new();
     let chain: Vec<_> = (0..100_001).map(|_| w.spawn((Transform::from_translation(Vec3::X),))).collect();
     // Linked from the leaf upwards, so that set_parent's cycle check stays O(1) per link.
-    for pair in chain.windows(2).rev() {
+    for pair in chain.windows(2) {
         set_parent(&mut w, pair[0], pair[1]).unwrap();
     }
     let parent = chain[0];
@@ -133,13 +133,18 @@ fn draws_outside_the_frustum_are_culled() {
 fn lights_are_transformed_to_world_space() {
     let mut w = world();
     w.spawn((tri(),));
-    let rig = w.spawn((Transform::from_translation(Vec3::new(0.0, 2.0, 0.0)).with_rotation(Quat::from_rotation_x(-FRAC_PI_2)),));
+    let rig = w.spawn((
+        Transform::from_translation(Vec3::new(0.0, 2.0, 0.0)).with_rotation(Quat::from_rotation_x(-FRAC_PI_2)),
+    ));
     let spot = Light::spot(Vec3::new(0.0, 0.0, 1.0), Vec3::NEG_Z, Vec3::ONE, 1.0)
         .with_cone(Cone::Smooth { inner_deg: 10.0, outer_deg: 20.0 })
         .with_attenuation(Attenuation::Classic { constant: 1.0, linear: 0.0, quadratic: 0.5 });
     let s = w.spawn((LightSource(spot), Transform::default()));
     set_parent(&mut w, s, rig).unwrap();
-    let sun = w.spawn((LightSource(Light::directional(Vec3::NEG_Z, Vec3::ONE, 1.0)), Transform::default().with_rotation(Quat::from_rotation_y(FRAC_PI_2)).with_scale(Vec3::splat(3.0))));
+    let sun = w.spawn((
+        LightSource(Light::directional(Vec3::NEG_Z, Vec3::ONE, 1.0)),
+        Transform::default().with_rotation(Quat::from_rotation_y(FRAC_PI_2)).with_scale(Vec3::splat(3.0)),
+    ));
     let _ = sun;
     w.spawn((LightSource(Light::ambient(Vec3::ONE, 0.1)),)); // no transform: as given
     let (frame, report) = build_frame(&mut w, &FrameSettings::default());
@@ -160,7 +165,9 @@ fn lights_whose_range_reaches_no_visible_draw_are_dropped() {
     let mut w = world();
     w.spawn((tri(),)); // visible, at the origin
     w.spawn((tri(), Transform::from_translation(Vec3::new(0.0, 0.0, 50.0)))); // behind the camera, culled
-    let ranged = |p: Vec3, r: f32| LightSource(Light::point(p, Vec3::ONE, 1.0).with_attenuation(Attenuation::Range { range: r }));
+    let ranged = |p: Vec3, r: f32| {
+        LightSource(Light::point(p, Vec3::ONE, 1.0).with_attenuation(Attenuation::Range { range: r }))
+    };
     w.spawn((ranged(Vec3::new(0.0, 0.0, 2.0), 2.5), Name("reaches".into())));
     w.spawn((ranged(Vec3::new(0.0, 0.0, 10.0), 2.0), Name("too short".into())));
     w.spawn((ranged(Vec3::new(0.0, 0.0, 50.0), 5.0), Name("only reaches the culled draw".into())));
@@ -177,11 +184,16 @@ fn lights_whose_range_reaches_no_visible_draw_are_dropped() {
 #[test]
 fn invalid_meshes_and_lights_are_reported_not_drawn() {
     let mut w = world();
-    let bad = MeshHandle::new(Mesh { positions: vec![Vec3::ZERO], normals: vec![], colors: None, indices: vec![0, 0, 0] });
+    let bad =
+        MeshHandle::new(Mesh { positions: vec![Vec3::ZERO], normals: vec![], colors: None, indices: vec![0, 0, 0] });
     w.spawn((bad, Name("bad mesh".into())));
     w.spawn((MeshHandle::new(Mesh::default()), Name("empty".into())));
     // Zero scale collapses the spot direction: invalid in world space.
-    w.spawn((LightSource(Light::spot(Vec3::ZERO, Vec3::NEG_Y, Vec3::ONE, 1.0)), Transform::default().with_scale(Vec3::ZERO), Name("squashed".into())));
+    w.spawn((
+        LightSource(Light::spot(Vec3::ZERO, Vec3::NEG_Y, Vec3::ONE, 1.0)),
+        Transform::default().with_scale(Vec3::ZERO),
+        Name("squashed".into()),
+    ));
     let (frame, report) = build_frame(&mut w, &FrameSettings::default());
     assert!(frame.draws.is_empty() && frame.lights.is_empty());
     let names: Vec<&str> = report.invalid.iter().map(|s| s.name.as_str()).collect();
@@ -199,7 +211,9 @@ fn the_active_camera_wins_and_cameras_follow_their_transform() {
     set_parent(&mut w, cam, rig).unwrap();
     let (frame, report) = build_frame(&mut w, &FrameSettings::default());
     assert_eq!(report.camera, Some(cam));
-    assert!(close(frame.camera.eye, Vec3::new(10.0, 0.0, 5.0)) && close(frame.camera.target, Vec3::new(10.0, 0.0, 0.0)));
+    assert!(
+        close(frame.camera.eye, Vec3::new(10.0, 0.0, 5.0)) && close(frame.camera.target, Vec3::new(10.0, 0.0, 0.0))
+    );
     // Without any camera: the default one, reported as None.
     let (frame, report) = build_frame(&mut World::new(), &FrameSettings::default());
     assert_eq!((frame.camera, report.camera), (Camera::default(), None));

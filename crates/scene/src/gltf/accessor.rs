@@ -47,7 +47,12 @@ fn check_range(
 /// and every byte it (and its sparse part) covers lies inside the loaded buffers. An accessor
 /// without a bufferView (all zeros plus sparse values) may have no more elements than the
 /// buffers have bytes, so that memory stays bounded by the input's size.
-pub fn check(acc: &Accessor, allowed: &[(DataType, Dimensions)], buffers: &[Vec<u8>], what: &str) -> Result<(), String> {
+pub fn check(
+    acc: &Accessor,
+    allowed: &[(DataType, Dimensions)],
+    buffers: &[Vec<u8>],
+    what: &str,
+) -> Result<(), String> {
     let what = format!("{what} (accessor {})", acc.index());
     let ty = (acc.data_type(), acc.dimensions());
     if !allowed.contains(&ty) {

@@ -32,9 +32,11 @@ pub fn map(l: &KhrLight) -> Result<Light, String> {
     let light = match l.kind() {
         Kind::Directional => Light::directional(Vec3::NEG_Z, color, intensity),
         Kind::Point => Light::point(Vec3::ZERO, color, intensity).with_attenuation(attenuation),
-        Kind::Spot { inner_cone_angle, outer_cone_angle } => Light::spot(Vec3::ZERO, Vec3::NEG_Z, color, intensity)
-            .with_attenuation(attenuation)
-            .with_cone(Cone::Smooth { inner_deg: inner_cone_angle.to_degrees(), outer_deg: outer_cone_angle.to_degrees() }),
+        Kind::Spot { inner_cone_angle, outer_cone_angle } => {
+            Light::spot(Vec3::ZERO, Vec3::NEG_Z, color, intensity).with_attenuation(attenuation).with_cone(
+                Cone::Smooth { inner_deg: inner_cone_angle.to_degrees(), outer_deg: outer_cone_angle.to_degrees() },
+            )
+        }
     };
     if !intensity.is_finite() || intensity < 0.0 {
         return Err(format!("intensity {intensity} must be finite and ≥ 0"));

@@ -34,7 +34,8 @@ use crate::components::{MeshHandle, Transform};
 use crate::error::{ErrorKind, LoadError};
 use primitive::PrimitiveOut;
 
-/// The far plane of a glTF perspective camera without `zfar`.
+/// The far plane of a glTF perspective camera without `zfar` (an infinite projection), or
+/// 10 × `znear` when that is farther.
 pub const DEFAULT_ZFAR: f32 = 1000.0;
 
 /// One drawable primitive.
@@ -115,7 +116,8 @@ impl GltfAsset {
 
 /// Loads a `.gltf` or `.glb` file; buffers are resolved relative to its folder.
 pub fn load_gltf(path: &Path) -> Result<GltfAsset, LoadError> {
-    let bytes = std::fs::read(path).map_err(|e| LoadError::new(path, ErrorKind::Io, "", format!("cannot read: {e}")))?;
+    let bytes =
+        std::fs::read(path).map_err(|e| LoadError::new(path, ErrorKind::Io, "", format!("cannot read: {e}")))?;
     load_gltf_slice(&bytes, path)
 }
 
@@ -133,7 +135,8 @@ pub fn load_gltf_slice(bytes: &[u8], path: &Path) -> Result<GltfAsset, LoadError
         }
     }
     let dir = path.parent().unwrap_or(Path::new("."));
-    let buffers = load_buffers(&gltf.document, gltf.blob.as_deref(), dir).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))?;
+    let buffers =
+        load_buffers(&gltf.document, gltf.blob.as_deref(), dir).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))?;
     build_asset(&gltf.document, &buffers).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))
 }
 
@@ -144,7 +147,9 @@ fn load_buffers(doc: &Document, blob: Option<&[u8]>, dir: &Path) -> Result<Vec<V
     for b in doc.buffers() {
         let place = format!("buffers[{}]", b.index());
         let mut data = match b.source() {
-            gltf::buffer::Source::Bin => blob.ok_or((place.clone(), "refers to a GLB binary chunk the file lacks".into()))?.to_vec(),
+            gltf::buffer::Source::Bin => {
+                blob.ok_or((place.clone(), "refers to a GLB binary chunk the file lacks".into()))?.to_vec()
+            }
             gltf::buffer::Source::Uri(uri) => uri::resolve(uri, dir).map_err(|r| (place.clone(), r))?,
         };
         if data.len() < b.length() {
@@ -200,43 +205,57 @@ fn material_of(prim: &gltf::Primitive) -> Result<Material, Fail> {
     Material::from_metallic_roughness(&mr).map_err(|e| (format!("materials[{index}]"), e.to_string()))
 }
 
-fn camera_of(node: &gltf::Node, report: &mut GltfReport) -> Option<Camera> {
-    let cam = node.camera()?;
+fn camera_of(node: &gltf::Node, report: &mut GltfReport) -> Result<Option<Camera>, Fail> {
+    let Some(cam) = node.camera() else { return Ok(None) };
+    let place = format!("cameras[{}]", cam.index());
     match cam.projection() {
-        gltf::camera::Projection::Perspective(p) => Some(Camera {
-            eye: Vec3::ZERO,
-            target: Vec3::NEG_Z,
-            up: Vec3::Y,
-            fov_y_deg: p.yfov().to_degrees(),
-            near: p.znear(),
-            far: p.zfar().unwrap_or(DEFAULT_ZFAR),
-        }),
+        gltf::camera::Projection::Perspective(p) => {
+            let (yfov, near) = (p.yfov(), p.znear());
+            let far = p.zfar().unwrap_or(DEFAULT_ZFAR.max(near * 10.0));
+            if !(yfov > 0.0 && yfov < std::f32::consts::PI) {
+                return Err((place, format!("yfov {yfov} is not in (0, π)")));
+            }
+            if !(near > 0.0 && far > near && far.is_finite()) {
+                return Err((place, format!("znear {near} and zfar {far} must satisfy 0 < znear < zfar")));
+            }
+            let fov_y_deg = yfov.to_degrees();
+            Ok(Some(Camera { eye: Vec3::ZERO, target: Vec3::NEG_Z, up: Vec3::Y, fov_y_deg, near, far }))
+        }
         gltf::camera::Projection::Orthographic(_) => {
-            report.ignored.push(format!("cameras[{}]: orthographic cameras are not supported", cam.index()));
-            None
+            report.ignored.push(format!("{place}: orthographic cameras are not supported"));
+            Ok(None)
         }
     }
 }
 
 type PrimCache = HashMap<(usize, usize), Option<AssetPrimitive>>;
 
-fn primitives_of(node: &gltf::Node, buffers: &[Vec<u8>], cache: &mut PrimCache, report: &mut GltfReport) -> Result<Vec<AssetPrimitive>, Fail> {
+fn primitives_of(
+    node: &gltf::Node,
+    buffers: &[Vec<u8>],
+    cache: &mut PrimCache,
+    report: &mut GltfReport,
+) -> Result<Vec<AssetPrimitive>, Fail> {
     let Some(mesh) = node.mesh() else { return Ok(Vec::new()) };
     let mut out = Vec::new();
     for prim in mesh.primitives() {
         let key = (mesh.index(), prim.index());
-        if !cache.contains_key(&key) {
-            let place = format!("meshes[{}].primitives[{}]", key.0, key.1);
-            let entry = match primitive::read(&prim, buffers, &place).map_err(|r| (place.clone(), r))? {
-                PrimitiveOut::Mesh(m) => Some(AssetPrimitive { mesh: MeshHandle::new(m), material: material_of(&prim)? }),
-                PrimitiveOut::Skipped(why) => {
-                    report.skipped_primitives.push(why);
-                    None
-                }
-            };
-            cache.insert(key, entry);
-        }
-        if let Some(Some(p)) = cache.get(&key) {
+        let entry = match cache.entry(key) {
+            std::collections::hash_map::Entry::Occupied(o) => o.into_mut(),
+            std::collections::hash_map::Entry::Vacant(v) => {
+                let place = format!("meshes[{}].primitives[{}]", key.0, key.1);
+                v.insert(match primitive::read(&prim, buffers, &place).map_err(|r| (place.clone(), r))? {
+                    PrimitiveOut::Mesh(m) => {
+                        Some(AssetPrimitive { mesh: MeshHandle::new(m), material: material_of(&prim)? })
+                    }
+                    PrimitiveOut::Skipped(why) => {
+                        report.skipped_primitives.push(why);
+                        None
+                    }
+                })
+            }
+        };
+        if let Some(p) = entry {
             out.push(p.clone());
         }
     }
@@ -260,7 +279,10 @@ fn note_ignored(doc: &Document, report: &mut GltfReport) {
 }
 
 fn build_asset(doc: &Document, buffers: &[Vec<u8>]) -> Result<GltfAsset, Fail> {
-    let scene = doc.default_scene().or_else(|| doc.scenes().next()).ok_or(("scenes".to_string(), "the file has no scene".to_string()))?;
+    let scene = doc
+        .default_scene()
+        .or_else(|| doc.scenes().next())
+        .ok_or(("scenes".to_string(), "the file has no scene".to_string()))?;
     let mut asset = GltfAsset::default();
     note_ignored(doc, &mut asset.report);
     let mut seen = vec![false; doc.nodes().count()];
@@ -272,14 +294,19 @@ fn build_asset(doc: &Document, buffers: &[Vec<u8>]) -> Result<GltfAsset, Fail> {
         let place = format!("nodes[{i}]");
         match seen.get_mut(i) {
             Some(s) if !*s => *s = true,
-            _ => return Err((place, "is reached twice: the node hierarchy has a cycle or a node with two parents".into())),
+            _ => {
+                return Err((
+                    place,
+                    "is reached twice: the node hierarchy has a cycle or a node with two parents".into(),
+                ));
+            }
         }
         let transform = node_transform(&node).map_err(|r| (place.clone(), r))?;
         let light = match node.light() {
             Some(l) => Some(light::map(&l).map_err(|r| (format!("KHR_lights_punctual.lights[{}]", l.index()), r))?),
             None => None,
         };
-        let camera = camera_of(&node, &mut asset.report);
+        let camera = camera_of(&node, &mut asset.report)?;
         let primitives = primitives_of(&node, buffers, &mut cache, &mut asset.report)?;
         let name = node.name().map_or_else(|| place.clone(), str::to_string);
         let me = asset.nodes.len();

@@ -1,8 +1,8 @@
 //! One glTF primitive → one [`Mesh`]: indices, triangulation, normals, vertex colours.
 
 use glam::Vec3;
-use gltf::mesh::{Mode, Semantic};
 use gltf::Primitive;
+use gltf::mesh::{Mode, Semantic};
 use material::Mesh;
 
 use super::accessor::{self, COLORS, INDICES, VEC3_F32};
@@ -20,7 +20,7 @@ pub enum PrimitiveOut {
 pub fn triangulate(mode: Mode, indices: &[u32]) -> Result<Vec<u32>, String> {
     let n = indices.len();
     match mode {
-        Mode::Triangles if n % 3 == 0 => Ok(indices.to_vec()),
+        Mode::Triangles if n.is_multiple_of(3) => Ok(indices.to_vec()),
         Mode::Triangles => Err(format!("{n} indices (or vertices) is not a multiple of 3")),
         Mode::TriangleStrip => Ok((0..n.saturating_sub(2))
             .flat_map(|i| [indices[i], indices[i + 1 + i % 2], indices[i + 2 - i % 2]])

@@ -59,7 +59,7 @@ fn data_uri(uri: &str) -> Result<Vec<u8>, String> {
 
 /// The relative path a URI names inside `dir`, or why it is refused.
 pub fn relative_path(uri: &str, dir: &Path) -> Result<PathBuf, String> {
-    let scheme_end = uri.find(|c: char| matches!(c, ':' | '/' | '?' | '#'));
+    let scheme_end = uri.find([':', '/', '?', '#']);
     if scheme_end.is_some_and(|i| uri.as_bytes()[i] == b':') {
         return Err(format!("URI `{uri}` has a scheme; only data: URIs and relative paths are allowed"));
     }
@@ -68,7 +68,9 @@ pub fn relative_path(uri: &str, dir: &Path) -> Result<PathBuf, String> {
         return Err(format!("URI `{uri}` is an absolute path; only paths relative to the asset are allowed"));
     }
     let rel = Path::new(&decoded);
-    if decoded.split(['/', '\\']).any(|c| c == "..") || rel.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir)) {
+    if decoded.split(['/', '\\']).any(|c| c == "..")
+        || rel.components().any(|c| !matches!(c, Component::Normal(_) | Component::CurDir))
+    {
         return Err(format!("URI `{uri}` leaves the asset's folder"));
     }
     Ok(dir.join(rel))
@@ -102,10 +104,35 @@ mod tests {
         assert!(decode_base64("a").is_err());
     }
 
+    #[cfg(unix)]
+    #[test]
+    fn links_out_of_the_folder_are_refused() {
+        let root = std::env::temp_dir().join(format!("kappa-uri-{}", std::process::id()));
+        let (inside, outside) = (root.join("asset"), root.join("secret"));
+        std::fs::create_dir_all(&inside).unwrap();
+        std::fs::create_dir_all(&outside).unwrap();
+        std::fs::write(outside.join("data.bin"), [1, 2, 3]).unwrap();
+        std::fs::write(inside.join("ok.bin"), [4, 5]).unwrap();
+        let _ = std::os::unix::fs::symlink(outside.join("data.bin"), inside.join("link.bin"));
+        assert_eq!(resolve("ok.bin", &inside).unwrap(), [4, 5]);
+        let err = resolve("link.bin", &inside).unwrap_err();
+        assert!(err.contains("through a link"), "{err}");
+        let _ = std::fs::remove_dir_all(&root);
+    }
+
     #[test]
     fn uris_that_leave_the_folder_are_refused() {
         let d = Path::new("/tmp/x");
-        for bad in ["../a.bin", "sub/../../a.bin", "/etc/passwd", "http://example.com/a.bin", "file:///a", "C:/a.bin", "%2e%2e/a.bin", "a/..\\..\\b"] {
+        for bad in [
+            "../a.bin",
+            "sub/../../a.bin",
+            "/etc/passwd",
+            "http://example.com/a.bin",
+            "file:///a",
+            "C:/a.bin",
+            "%2e%2e/a.bin",
+            "a/..\\..\\b",
+        ] {
             assert!(relative_path(bad, d).is_err(), "{bad}");
         }
         assert_eq!(relative_path("sub/a%20b.bin", d).unwrap(), d.join("sub/a b.bin"));

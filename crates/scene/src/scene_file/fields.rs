@@ -99,10 +99,10 @@ impl<'a> Fields<'a> {
     /// A colour `[r, g, b]`, each component ≥ 0.
     pub fn color(&mut self, key: &'a str) -> Result<Option<Vec3>, LoadError> {
         let c = self.vec3(key)?;
-        if let Some(c) = c {
-            if c.min_element() < 0.0 {
-                return Err(self.error(key, format!("colour {c} has a negative component")));
-            }
+        if let Some(c) = c
+            && c.min_element() < 0.0
+        {
+            return Err(self.error(key, format!("colour {c} has a negative component")));
         }
         Ok(c)
     }

@@ -6,4 +6,4 @@ mod fields;
 mod parse;
 
 pub use fields::Fields;
-pub use parse::{euler_deg, parse_scene, ObjectDesc, SceneFile, MAX_IMAGE_SIDE};
+pub use parse::{MAX_IMAGE_SIDE, ObjectDesc, SceneFile, euler_deg, parse_scene};

@@ -49,9 +49,9 @@ const SHADING_MODES: &[(&str, ShadingMode)] =
 
 /// Parses scene-file text; `file` names it in errors and anchors relative mesh paths.
 pub fn parse_scene(text: &str, file: &Path) -> Result<SceneFile, LoadError> {
-    let table: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| LoadError::new(file, ErrorKind::Syntax, "", format!("invalid TOML: {}", e.to_string().trim_end())))?;
+    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        LoadError::new(file, ErrorKind::Syntax, "", format!("invalid TOML: {}", e.to_string().trim_end()))
+    })?;
     let mut root = Fields::new(&table, "", file);
     let camera = match root.table("camera")? {
         Some(t) => Some(camera(t)?),
@@ -140,7 +140,8 @@ fn not_for(t: &Fields, keys: &[&str], kind: &str) -> Result<(), LoadError> {
 }
 
 fn light(mut t: Fields) -> Result<Light, LoadError> {
-    let kinds = [("point", Kind::Point), ("spot", Kind::Spot), ("directional", Kind::Directional), ("ambient", Kind::Ambient)];
+    let kinds =
+        [("point", Kind::Point), ("spot", Kind::Spot), ("directional", Kind::Directional), ("ambient", Kind::Ambient)];
     let kind = t.choice("type", &kinds)?.ok_or_else(|| t.error("type", "required field is missing"))?;
     let kind_name = kinds.iter().find(|k| k.1 == kind).map_or("", |k| k.0);
     let positional = matches!(kind, Kind::Point | Kind::Spot);
@@ -229,7 +230,7 @@ fn object(mut t: Fields, dir: &Path) -> Result<ObjectDesc, LoadError> {
     let translation = t.vec3("translation")?.unwrap_or(Vec3::ZERO);
     let rotation = rotation(&mut t)?;
     let scale = t.number_or_vec3("scale")?.unwrap_or(Vec3::ONE);
-    if scale.min_element().abs() == 0.0 || scale.abs().min_element() == 0.0 {
+    if scale.abs().min_element() == 0.0 {
         return Err(t.error("scale", format!("{scale} has a zero component")));
     }
     let shading = t.choice("shading", SHADING_MODES)?;
@@ -259,7 +260,9 @@ fn rotation(t: &mut Fields) -> Result<Quat, LoadError> {
 
 /// The rotation by `x`, then `y`, then `z` degrees about the world axes: `R = Rz·Ry·Rx`.
 pub fn euler_deg(x: f32, y: f32, z: f32) -> Quat {
-    Quat::from_rotation_z(z.to_radians()) * Quat::from_rotation_y(y.to_radians()) * Quat::from_rotation_x(x.to_radians())
+    Quat::from_rotation_z(z.to_radians())
+        * Quat::from_rotation_y(y.to_radians())
+        * Quat::from_rotation_x(x.to_radians())
 }
 
 fn material(mut t: Fields) -> Result<Material, LoadError> {
@@ -275,10 +278,10 @@ fn material(mut t: Fields) -> Result<Material, LoadError> {
     let specular = t.color("specular")?;
     let emissive = t.color("emissive")?;
     let shininess = t.f32("shininess")?;
-    if let Some(s) = shininess {
-        if s < 0.0 {
-            return Err(t.error("shininess", format!("{s} must be ≥ 0")));
-        }
+    if let Some(s) = shininess
+        && s < 0.0
+    {
+        return Err(t.error("shininess", format!("{s} must be ≥ 0")));
     }
     let base = preset.unwrap_or_default();
     let d = diffuse.unwrap_or(base.diffuse());

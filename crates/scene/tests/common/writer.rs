@@ -69,7 +69,7 @@ fn arr(v: &[f32]) -> String {
 
 impl Out {
     fn push(&mut self, bytes: &[u8], component: u32, ty: &str, count: usize, extra: &str) -> usize {
-        while self.bin.len() % 4 != 0 {
+        while !self.bin.len().is_multiple_of(4) {
             self.bin.push(0);
         }
         let offset = self.bin.len();
@@ -137,8 +137,12 @@ fn prim_json(p: &Prim, out: &mut Out) -> String {
     if let Some(ix) = &p.indices {
         let a = match ix {
             Indices::U8(v) => out.push(v, 5121, "SCALAR", v.len(), ""),
-            Indices::U16(v) => out.push(&v.iter().flat_map(|i| i.to_le_bytes()).collect::<Vec<_>>(), 5123, "SCALAR", v.len(), ""),
-            Indices::U32(v) => out.push(&v.iter().flat_map(|i| i.to_le_bytes()).collect::<Vec<_>>(), 5125, "SCALAR", v.len(), ""),
+            Indices::U16(v) => {
+                out.push(&v.iter().flat_map(|i| i.to_le_bytes()).collect::<Vec<_>>(), 5123, "SCALAR", v.len(), "")
+            }
+            Indices::U32(v) => {
+                out.push(&v.iter().flat_map(|i| i.to_le_bytes()).collect::<Vec<_>>(), 5125, "SCALAR", v.len(), "")
+            }
         };
         write!(s, ",\"indices\":{a}").unwrap();
     }
@@ -189,7 +193,7 @@ pub fn write(doc: &Doc, buffer: Buffer) -> (String, Vec<u8>) {
             format!("{{\"primitives\":[{}]}}", p.join(","))
         })
         .collect();
-    while out.bin.len() % 4 != 0 {
+    while !out.bin.len().is_multiple_of(4) {
         out.bin.push(0);
     }
     let uri = match buffer {
@@ -221,11 +225,11 @@ pub fn write(doc: &Doc, buffer: Buffer) -> (String, Vec<u8>) {
 /// A GLB container of `json` and `bin`.
 pub fn glb(json: &str, bin: &[u8]) -> Vec<u8> {
     let mut j = json.as_bytes().to_vec();
-    while j.len() % 4 != 0 {
+    while !j.len().is_multiple_of(4) {
         j.push(b' ');
     }
     let mut b = bin.to_vec();
-    while b.len() % 4 != 0 {
+    while !b.len().is_multiple_of(4) {
         b.push(0);
     }
     let total = 12 + 8 + j.len() + 8 + b.len();

@@ -1,0 +1,289 @@
+//! The `kappa` command, run as a user would.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn kappa(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_kappa")).args(args).current_dir(root()).output().expect("kappa runs")
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = root().join("target").join("cli-tests").join(name);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Fails with `needle` in stderr, a non-zero exit, and no panic.
+fn fails_with(args: &[&str], needle: &str) {
+    let o = kappa(args);
+    let err = text(&o.stderr);
+    assert!(!o.status.success(), "{args:?} succeeded");
+    assert!(err.contains(needle), "{args:?}: stderr `{err}` lacks `{needle}`");
+    assert!(!err.contains("panicked") && !err.contains("RUST_BACKTRACE") && !err.contains("internal error"), "{err}");
+    // One error message (drivers may print their own lines when a GPU backend starts, and
+    // `auto` may note a fallback).
+    let ours: Vec<&str> = err
+        .lines()
+        .filter(|l| l.starts_with("kappa: ") && !l.contains("backend instead") && !l.contains("falling back"))
+        .collect();
+    assert_eq!(ours.len(), 1, "{err}");
+    assert!(ours[0].contains(needle) || err.contains(needle), "{err}");
+}
+
+#[test]
+fn render_writes_a_png_of_the_requested_size_with_lit_pixels() {
+    let out = out_dir("render").join("showcase.png");
+    let _ = std::fs::remove_file(&out);
+    let o = kappa(&[
+        "render",
+        "assets/scenes/showcase.toml",
+        "-o",
+        out.to_str().unwrap(),
+        "--backend",
+        "cpu",
+        "--width",
+        "160",
+        "--height",
+        "120",
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(text(&o.stdout).contains("160x120"));
+    let img = image::open(&out).unwrap().to_rgb8();
+    assert_eq!(img.dimensions(), (160, 120));
+    let background = image::Rgb([Encoded::bg(0.02), Encoded::bg(0.025), Encoded::bg(0.04)]);
+    let lit = img.pixels().filter(|p| **p != background).count();
+    assert!(lit > 160 * 120 / 3, "only {lit} pixels differ from the background");
+    // The default run, as CI does it (cpu, the scene's own size).
+    let out2 = out_dir("render").join("ci-showcase.png");
+    let o = kappa(&["render", "assets/scenes/showcase.toml", "-o", out2.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(image::open(&out2).unwrap().to_rgb8().dimensions(), (640, 480));
+}
+
+struct Encoded;
+impl Encoded {
+    fn bg(linear: f32) -> u8 {
+        kappa::material::Encoding::Srgb.encode(linear)
+    }
+}
+
+#[test]
+fn render_accepts_gltf_and_glb_models_and_every_shading_mode() {
+    let dir = out_dir("models");
+    for (model, mode) in [
+        ("assets/models/torus.glb", "flat"),
+        ("assets/models/khronos/Box.gltf", "gouraud"),
+        ("assets/models/lights.gltf", "phong"),
+    ] {
+        let out = dir.join(format!("{}.png", Path::new(model).file_stem().unwrap().to_str().unwrap()));
+        let o = kappa(&[
+            "render",
+            model,
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "96",
+            "--height",
+            "64",
+            "--shading",
+            mode,
+        ]);
+        assert!(o.status.success(), "{model}: {}", text(&o.stderr));
+        let img = image::open(&out).unwrap().to_rgb8();
+        assert!(img.pixels().any(|p| p.0 != [0, 0, 0]), "{model}: all black");
+    }
+}
+
+#[test]
+fn flat_and_phong_shading_differ() {
+    let dir = out_dir("modes");
+    let render = |mode: &str| {
+        let out = dir.join(format!("{mode}.png"));
+        let o = kappa(&[
+            "render",
+            "assets/models/sphere.gltf",
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "64",
+            "--height",
+            "64",
+            "--shading",
+            mode,
+        ]);
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        image::open(&out).unwrap().to_rgb8()
+    };
+    let (flat, phong) = (render("flat"), render("phong"));
+    let differ = flat.pixels().zip(phong.pixels()).filter(|(a, b)| a != b).count();
+    assert!(differ > 100, "--shading had no visible effect ({differ} pixels differ)");
+}
+
+#[test]
+fn info_reports_triangles_lights_and_culling() {
+    let o = kappa(&["info", "assets/scenes/showcase.toml"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let s = text(&o.stdout);
+    assert!(s.contains("triangles: 10508"), "{s}");
+    assert!(s.contains("lights: 5 (1 point, 2 spot, 1 directional, 1 ambient)"), "{s}");
+    assert!(s.contains("culled draws: 0") && s.contains("dropped lights: 0"), "{s}");
+    let o = kappa(&["info", "assets/models/primitives.gltf"]);
+    let s = text(&o.stdout);
+    assert!(s.contains("skipped: meshes[1].primitives[1]: mode Points"), "{s}");
+    assert!(s.contains("default lights added"), "{s}");
+}
+
+#[test]
+fn info_lists_culled_draws_and_dropped_lights() {
+    let dir = out_dir("info");
+    let scene = dir.join("culled.toml");
+    let sphere = root().join("assets/models/sphere.gltf");
+    std::fs::write(
+        &scene,
+        format!(
+            "[camera]\neye = [0, 0, 6]\n[[light]]\ntype = \"point\"\nposition = [40, 0, 0]\nrange = 5\n\
+             [[object]]\nmesh = \"{0}\"\n[[object]]\nmesh = \"{0}\"\ntranslation = [40, 0, 0]\n",
+            sphere.display()
+        ),
+    )
+    .unwrap();
+    let o = kappa(&["info", scene.to_str().unwrap()]);
+    let s = text(&o.stdout);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(s.contains("culled draws: 1") && s.contains("object[1]/mesh/0: outside the view frustum"), "{s}");
+    assert!(s.contains("dropped lights: 1") && s.contains("light[0]: range 5 reaches no visible draw"), "{s}");
+}
+
+#[test]
+fn bench_prints_the_backend_median_p95_and_a_last_line() {
+    let o = kappa(&[
+        "bench",
+        "assets/scenes/showcase.toml",
+        "--frames",
+        "3",
+        "--width",
+        "64",
+        "--height",
+        "48",
+        "--backend",
+        "cpu",
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let s = text(&o.stdout);
+    assert!(s.contains("backend: cpu") && s.contains("SIMD"), "{s}");
+    assert!(s.contains("median: ") && s.contains("p95: "), "{s}");
+    let last = s.trim_end().lines().last().unwrap();
+    let ms: f64 = last.strip_prefix("ms_per_frame ").expect(last).parse().unwrap();
+    assert!(ms > 0.0 && ms.is_finite());
+}
+
+#[test]
+fn bad_arguments_exit_non_zero_with_one_message() {
+    fails_with(&[], "missing command");
+    fails_with(&["draw", "x.toml"], "unknown command `draw`");
+    fails_with(&["render", "assets/scenes/showcase.toml"], "needs -o");
+    fails_with(&["render", "-o", "x.png"], "needs a SCENE");
+    fails_with(&["render", "assets/scenes/showcase.toml", "-o", "x.png", "--width", "0"], "--width expects an integer");
+    fails_with(
+        &["render", "assets/scenes/showcase.toml", "-o", "x.png", "--backend", "vulkan"],
+        "unknown backend `vulkan`",
+    );
+    fails_with(&["render", "assets/scenes/showcase.toml", "-o", "x.png", "--shading", "toon"], "--shading expects");
+    fails_with(&["bench", "assets/scenes/showcase.toml", "--frames", "0"], "--frames expects");
+    fails_with(&["info", "assets/scenes/showcase.toml", "--fast"], "unknown option `--fast`");
+    fails_with(&["info", "a.toml", "b.toml"], "unexpected argument `b.toml`");
+}
+
+#[test]
+fn bad_inputs_exit_non_zero_naming_the_file_and_place() {
+    fails_with(&["info", "no/such/scene.toml"], "no/such/scene.toml: cannot read");
+    fails_with(&["info", "README.md"], "expected a .toml scene file or a .gltf/.glb model");
+    fails_with(&["info", "assets/broken/unknown_field.toml"], "unknown_field.toml: camera.zoom: unknown field");
+    fails_with(&["info", "assets/broken/index_out_of_range.gltf"], "meshes[0].primitives[0]: indices: index 7");
+    fails_with(
+        &["info", "assets/broken/uri_http.gltf"],
+        "buffers[0]: URI `http://example.com/triangle.bin` has a scheme",
+    );
+    fails_with(&["info", "assets/broken/node_cycle.gltf"], "cycle");
+    fails_with(&["render", "assets/broken/huge_count.gltf", "-o", "x.png"], "huge_count.gltf");
+    let out = out_dir("bad").join("no-such-dir").join("x.png");
+    fails_with(
+        &["render", "assets/models/sphere.gltf", "-o", out.to_str().unwrap(), "--width", "8", "--height", "8"],
+        "cannot write",
+    );
+}
+
+#[test]
+fn every_broken_file_fails_cleanly_through_the_command() {
+    for e in std::fs::read_dir(root().join("assets/broken")).unwrap() {
+        let p = e.unwrap().path();
+        let name = p.file_name().unwrap().to_str().unwrap().to_string();
+        if name == "README.md" || name == "valid_triangle.gltf" {
+            continue;
+        }
+        fails_with(&["info", p.to_str().unwrap()], &name.replace(".toml", "").replace(".gltf", "").replace(".glb", ""));
+    }
+}
+
+#[cfg(not(feature = "wgpu"))]
+#[test]
+fn wgpu_without_the_feature_says_so() {
+    fails_with(
+        &["render", "assets/models/sphere.gltf", "-o", "x.png", "--backend", "wgpu"],
+        "built without the wgpu backend",
+    );
+}
+
+#[cfg(feature = "wgpu")]
+#[test]
+fn wgpu_backend_renders_or_says_there_is_no_adapter() {
+    let out = out_dir("wgpu").join("sphere.png");
+    let o = kappa(&[
+        "render",
+        "assets/models/sphere.gltf",
+        "-o",
+        out.to_str().unwrap(),
+        "--backend",
+        "wgpu",
+        "--width",
+        "64",
+        "--height",
+        "64",
+    ]);
+    if o.status.success() {
+        assert!(text(&o.stdout).contains("wgpu"));
+    } else {
+        let err = text(&o.stderr);
+        assert!(std::env::var("KAPPA_REQUIRE_GPU").as_deref() != Ok("1"), "KAPPA_REQUIRE_GPU=1 but: {err}");
+        assert!(err.contains("wgpu backend:") && !err.contains("panicked"), "{err}");
+        println!("skipped: no GPU adapter ({err})");
+        // `auto` falls back to the CPU and says so.
+        let o = kappa(&[
+            "render",
+            "assets/models/sphere.gltf",
+            "-o",
+            out.to_str().unwrap(),
+            "--backend",
+            "auto",
+            "--width",
+            "64",
+            "--height",
+            "64",
+        ]);
+        assert!(o.status.success() && text(&o.stderr).contains("falling back to the cpu backend"));
+    }
+    // With a software adapter only (lavapipe), `auto` prefers the CPU backend and says so.
+    let o = kappa(&["bench", "assets/models/sphere.gltf", "--frames", "1", "--width", "32", "--height", "32"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let (out, err) = (text(&o.stdout), text(&o.stderr));
+    let software = err.contains("software rasterizer");
+    assert_eq!(out.contains("backend: cpu"), software || err.contains("falling back"), "{out}{err}");
+}
