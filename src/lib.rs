@@ -59,3 +59,8 @@ mod output;
 pub use backend::{Backend, BackendChoice, Selected, select_backend};
 pub use error::Error;
 pub use output::{render_scene, save_png};
+
+/// The README's Rust examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -4,11 +4,15 @@
 //! (8 lanes), or the scalar `f32` path, so one binary runs on every x86-64 (and elsewhere).
 // `unsafe` is needed for one thing only: calling a `#[target_feature]` function, which is sound
 // because the feature was detected at run time (`is_x86_feature_detected!`) before the call.
+// These kernels are also the only places that create the lane types `F32x8` and `F32x16`, whose
+// intrinsics rely on exactly that detection (see `lanes::x8` and `lanes::x16`, "Soundness").
 #![allow(unsafe_code)]
 
 use crate::Surface;
 use crate::equation::{EyeT, Prepared, SurfaceT, TermsT, shade_point};
-use crate::lanes::{F32x8, F32x16, Lanes};
+use crate::lanes::Lanes;
+#[cfg(target_arch = "x86_64")]
+use crate::lanes::{F32x8, F32x16};
 use crate::options::{LightingOptions, TermSet};
 use crate::real::{FromScalar, V3};
 

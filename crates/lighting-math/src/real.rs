@@ -7,8 +7,7 @@
 
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-/// A boolean per lane: `bool` for scalars, an array of `bool`s for SIMD lanes (LLVM keeps
-/// them in mask registers).
+/// A boolean per lane: `bool` for scalars, a vector mask for SIMD lanes (see [`crate::lanes`]).
 pub trait Mask: Copy {
     /// Lane-wise logical and.
     fn and(self, other: Self) -> Self;
@@ -35,7 +34,7 @@ impl Mask for bool {
 
 /// A real number, or a lane of real numbers, in some precision.
 ///
-/// Implemented for `f32`, `f64`, [`crate::lanes::F32x8`] and [`crate::lanes::F32x16`].
+/// Implemented for `f32`, `f64` and the SIMD lanes of [`crate::lanes`] (8 and 16 `f32`s).
 pub trait Real:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self>
 {

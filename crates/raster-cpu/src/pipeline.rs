@@ -133,9 +133,18 @@ pub(crate) fn render_frame(
     let n = w as usize * h as usize;
     out.width = w;
     out.height = h;
-    out.linear.resize(n, [0.0; 3]);
-    out.depth.resize(n, 1.0);
-    out.rgba8.resize(4 * n, 0);
+    // Tiles overwrite every pixel: a buffer of the right size is reused as is, another one is
+    // (re)allocated and initialised in parallel (the first touch of 40 MB of fresh pages at
+    // 1080p would otherwise be a serial part of the frame).
+    if out.linear.len() != n {
+        (0..n).into_par_iter().map(|_| [0.0; 3]).collect_into_vec(&mut out.linear);
+    }
+    if out.depth.len() != n {
+        (0..n).into_par_iter().map(|_| 1.0).collect_into_vec(&mut out.depth);
+    }
+    if out.rgba8.len() != 4 * n {
+        (0..4 * n).into_par_iter().map(|_| 0).collect_into_vec(&mut out.rgba8);
+    }
     let Rendered { linear, depth, rgba8, .. } = out;
     let ctx = ShadeCtx {
         tris: &buf.tris,

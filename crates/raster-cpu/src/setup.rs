@@ -164,7 +164,8 @@ fn flat_color(ctx: &SetupCtx, info: &DrawInfo, src: &Source, back_facing: bool) 
     let n = if info.mirrored { -n } else { n };
     let centroid = (w[0] + w[1] + w[2]) / 3.0;
     let tint = (src.v[0].tint + src.v[1].tint + src.v[2].tint) / 3.0;
-    shade_point(ctx.precision, ctx.lighting, centroid, n, back_facing, &info.surface.tinted(tint))
+    let lighting = src.dv.lighting.as_ref().unwrap_or(ctx.lighting);
+    shade_point(ctx.precision, lighting, centroid, n, back_facing, &info.surface.tinted(tint))
 }
 
 /// Builds the rasterizable triangle from three (possibly clipped) vertices.

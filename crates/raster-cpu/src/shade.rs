@@ -170,7 +170,8 @@ fn phong_batched(
             (*a, *b, *c) = (*a * s, *b * s, *c * s);
         }
     }
-    // Pass 3: interpolate the attributes.
+    // Pass 3: interpolate the attributes, and bound each batch's positions (for light culling).
+    let mut batches: Vec<(usize, Vec3, Vec3)> = Vec::new();
     for (j, key) in keys.iter().enumerate() {
         let i = key_pixel(*key);
         let tri = &ctx.tris[ids[i] as usize];
@@ -184,15 +185,19 @@ fn phong_batched(
             tint[c][j] = t[c];
         }
         back[j] = tri.back_facing;
+        match batches.last_mut() {
+            Some((start, lo, hi)) if key_batch(keys[*start]) == key_batch(*key) => {
+                *lo = lo.min(p);
+                *hi = hi.max(p);
+            }
+            _ => batches.push((j, p, p)),
+        }
     }
     let mut pixel_lights = 0;
     let mut culler = lights::Culler::new(ctx.lighting);
-    let mut start = 0;
-    while start < n {
-        let batch = key_batch(keys[start]);
-        let end = keys[start..].iter().position(|k| key_batch(*k) != batch).map_or(n, |p| start + p);
+    for (k, &(start, lo, hi)) in batches.iter().enumerate() {
+        let end = batches.get(k + 1).map_or(n, |b| b.0);
         let r = start..end;
-        let (lo, hi) = bounds(&sl(pos, &r));
         let lighting = culler.for_box(lo, hi);
         let info = &ctx.draws[(keys[start] >> 32) as usize];
         let input = BatchInput {
@@ -211,27 +216,12 @@ fn phong_batched(
         // Every array above has the run's length, so the batch cannot reject it.
         debug_assert!(res.is_ok(), "{res:?}");
         pixel_lights += r.len() * lighting.lights().len();
-        start = end;
     }
     for (j, key) in keys.iter().enumerate() {
         let i = key_pixel(*key);
         rows[i / TILE][i % TILE] = [out[0][j], out[1][j], out[2][j]];
     }
     pixel_lights
-}
-
-/// The bounding box of the points `p` (x, y and z arrays; all finite).
-fn bounds(p: &[&[f32]; 3]) -> (Vec3, Vec3) {
-    let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
-    for c in 0..3 {
-        let (mut l, mut h) = (f32::INFINITY, f32::NEG_INFINITY);
-        for &v in p[c] {
-            l = if v < l { v } else { l };
-            h = if v > h { v } else { h };
-        }
-        (lo[c], hi[c]) = (l, h);
-    }
-    (lo, hi)
 }
 
 /// Orders `keys` by batch (draw, then block), keeping pixel order within a batch: a counting

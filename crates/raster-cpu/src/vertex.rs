@@ -1,6 +1,7 @@
 //! The vertex stage: every unique vertex of a draw is transformed (and, for Gouraud, lit) once,
 //! in parallel.
 
+use crate::lights::Culler;
 use crate::precision::{Precision, d, shade_point};
 use glam::{DVec3, Mat3, Mat4, Vec3, Vec4};
 use lighting_math::{Lighting, Surface};
@@ -32,6 +33,9 @@ pub(crate) struct DrawVertices {
     pub front: Vec<DVec3>,
     /// Gouraud draws with two-sided lighting: the colour lit as a back face (else empty).
     pub back: Vec<DVec3>,
+    /// The frame's lighting without the lights whose range misses the draw's bounding box
+    /// (`None`: every light may reach it). Fast path only: the reference keeps every light.
+    pub lighting: Option<Lighting>,
 }
 
 impl DrawVertices {
@@ -62,6 +66,12 @@ pub(crate) fn transform_draw(draw: &Draw, view_proj: Mat4, lighting: &Lighting, 
         })
         .collect();
     let mut out = DrawVertices { verts, ..DrawVertices::default() };
+    if let Precision::Fast(_) = precision
+        && draw.shading != ShadingMode::Phong
+    {
+        out.lighting = cull_for_draw(&out.verts, lighting);
+    }
+    let lighting = out.lighting.as_ref().unwrap_or(lighting);
     if draw.shading == ShadingMode::Gouraud {
         let surface = *draw.material.surface();
         out.front = light_vertices(&out.verts, lighting, precision, &surface, false);
@@ -70,6 +80,22 @@ pub(crate) fn transform_draw(draw: &Draw, view_proj: Mat4, lighting: &Lighting, 
         }
     }
     out
+}
+
+/// The lighting of the lights that may reach the vertices' bounding box, if some may not.
+/// A light out of range contributes exactly zero, so every colour stays bit-identical.
+fn cull_for_draw(verts: &[Vertex], lighting: &Lighting) -> Option<Lighting> {
+    let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+    for v in verts.iter().filter(|v| v.world.is_finite()) {
+        lo = lo.min(v.world);
+        hi = hi.max(v.world);
+    }
+    if lo.x > hi.x {
+        return None;
+    }
+    let mut culler = Culler::new(lighting);
+    let culled = culler.for_box(lo, hi);
+    (culled.lights().len() < lighting.lights().len()).then(|| culled.clone())
 }
 
 fn light_vertices(
