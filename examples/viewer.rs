@@ -4,14 +4,14 @@
 //! cargo run --release --example viewer --features wgpu -- [SCENE.toml | MODEL.gltf] [--frames N]
 //! ```
 //!
-//! Without a file it shows a built-in scene (a sphere and a floor under an orbiting light). With a
-//! scene file or glTF model it renders that scene, re-gathered at the window's size every frame.
+//! Without a file it shows `assets/scenes/showcase.toml` with the camera orbiting. With a scene
+//! file or glTF model it renders that scene. The scene is re-gathered at the window's size every
+//! frame.
 //! Escape or closing the window quits; `--frames N` quits after N presented frames (for tests).
 
-use lighting_math::{Attenuation, Light};
-use material::{Camera, Draw, Frame, Material, Mesh, Output, ShadingMode};
+use material::{Camera, Frame};
 use render_wgpu::{Presented, Renderer, WindowSurface};
-use scene::glam::{Mat4, Vec3};
+use scene::glam::Quat;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -21,86 +21,20 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
-/// Where frames come from.
-enum Source {
-    /// The built-in scene, animated by the frame number.
-    Demo { sphere: Arc<Mesh>, floor: Arc<Mesh> },
-    /// A loaded scene file or glTF model.
-    Loaded(Box<scene::Scene>),
-}
+/// The scene shown when no file is given.
+const DEFAULT_SCENE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes/showcase.toml");
 
-impl Source {
-    fn frame(&mut self, width: u32, height: u32, n: u64) -> Frame {
-        match self {
-            Source::Loaded(s) => {
-                s.set_size(width, height);
-                s.frame().0
-            }
-            Source::Demo { sphere, floor } => demo_frame(sphere, floor, width, height, n),
+/// Gathers the scene at the window's size; without a file given, the camera orbits the target.
+fn frame(scene: &mut scene::Scene, orbit: bool, width: u32, height: u32, n: u64) -> Frame {
+    scene.set_size(width, height);
+    if orbit {
+        for camera in scene.world.query_mut::<&mut Camera>() {
+            let offset = camera.eye - camera.target;
+            let rotated = Quat::from_rotation_y(0.01) * offset;
+            camera.eye = camera.target + if n == 0 { offset } else { rotated };
         }
     }
-}
-
-fn uv_sphere(segments: u32, rings: u32) -> Mesh {
-    let mut m = Mesh::default();
-    for i in 0..=rings {
-        let theta = std::f32::consts::PI * i as f32 / rings as f32;
-        for j in 0..=segments {
-            let phi = std::f32::consts::TAU * j as f32 / segments as f32;
-            let n = Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin());
-            m.positions.push(n);
-            m.normals.push(n);
-        }
-    }
-    let row = segments + 1;
-    for i in 0..rings {
-        for j in 0..segments {
-            let (a, b, c, d) = (i * row + j, (i + 1) * row + j, (i + 1) * row + j + 1, i * row + j + 1);
-            m.indices.extend([a, b, d, d, b, c]);
-        }
-    }
-    m
-}
-
-fn floor() -> Mesh {
-    Mesh {
-        positions: vec![
-            Vec3::new(-4.0, 0.0, -4.0),
-            Vec3::new(-4.0, 0.0, 4.0),
-            Vec3::new(4.0, 0.0, 4.0),
-            Vec3::new(4.0, 0.0, -4.0),
-        ],
-        normals: vec![Vec3::Y; 4],
-        colors: Some(vec![Vec3::new(1.0, 0.6, 0.6), Vec3::new(0.6, 1.0, 0.6), Vec3::new(0.6, 0.6, 1.0), Vec3::ONE]),
-        indices: vec![0, 1, 2, 0, 2, 3],
-    }
-}
-
-fn demo_frame(sphere: &Arc<Mesh>, floor: &Arc<Mesh>, width: u32, height: u32, n: u64) -> Frame {
-    let t = n as f32 * 0.02;
-    let gold = Material::preset("gold").unwrap_or_default();
-    let lamp = Light::point(Vec3::new(3.0 * t.cos(), 2.5, 3.0 * t.sin()), Vec3::ONE, 6.0)
-        .with_attenuation(Attenuation::Classic { constant: 1.0, linear: 0.2, quadratic: 0.1 });
-    Frame {
-        camera: Camera { eye: Vec3::new(0.0, 2.0, 6.0), target: Vec3::new(0.0, 0.5, 0.0), ..Camera::default() },
-        output: Output { width, height, background: Vec3::new(0.02, 0.02, 0.04), ..Output::default() },
-        lights: vec![lamp, Light::ambient(Vec3::ONE, 0.15)],
-        draws: vec![
-            Draw {
-                mesh: sphere.clone(),
-                transform: Mat4::from_translation(Vec3::Y),
-                material: gold,
-                shading: ShadingMode::Phong,
-            },
-            Draw {
-                mesh: floor.clone(),
-                transform: Mat4::IDENTITY,
-                material: Material::default(),
-                shading: ShadingMode::Gouraud,
-            },
-        ],
-        ..Frame::default()
-    }
+    scene.frame().0
 }
 
 /// The window and what draws into it.
@@ -111,7 +45,8 @@ struct Gpu {
 }
 
 struct Viewer {
-    source: Source,
+    scene: scene::Scene,
+    orbit: bool,
     gpu: Option<Gpu>,
     presented: u64,
     max_frames: Option<u64>,
@@ -137,7 +72,7 @@ impl Viewer {
     fn redraw(&mut self, event_loop: &ActiveEventLoop) {
         let Some(gpu) = self.gpu.as_mut() else { return };
         let (width, height) = gpu.surface.size();
-        let frame = self.source.frame(width, height, self.presented);
+        let frame = frame(&mut self.scene, self.orbit, width, height, self.presented);
         match gpu.renderer.render_to_surface(&frame, &mut gpu.surface) {
             Ok(Presented::Shown) => self.presented += 1,
             Ok(Presented::Skipped(_)) => {}
@@ -205,12 +140,11 @@ fn parse_args() -> Result<(Option<PathBuf>, Option<u64>), String> {
 fn main() -> ExitCode {
     let run = || -> Result<(), String> {
         let (path, max_frames) = parse_args()?;
-        let source = match path {
-            Some(p) => Source::Loaded(Box::new(scene::Scene::load(&p).map_err(|e| e.to_string())?)),
-            None => Source::Demo { sphere: Arc::new(uv_sphere(48, 24)), floor: Arc::new(floor()) },
-        };
+        let orbit = path.is_none();
+        let path = path.unwrap_or_else(|| PathBuf::from(DEFAULT_SCENE));
+        let scene = scene::Scene::load(&path).map_err(|e| e.to_string())?;
         let event_loop = EventLoop::new().map_err(|e| format!("cannot start the window system: {e}"))?;
-        let mut viewer = Viewer { source, gpu: None, presented: 0, max_frames, error: None };
+        let mut viewer = Viewer { scene, orbit, gpu: None, presented: 0, max_frames, error: None };
         event_loop.run_app(&mut viewer).map_err(|e| e.to_string())?;
         match viewer.error {
             Some(e) => Err(e),

@@ -223,14 +223,13 @@ fn kernel<L: Lanes + FromScalar<f32>>(
     let mut start = 0;
     while start < n {
         let end = (start + L::N).min(n);
-        let ld = |s: &[f32], fill: f32| L::load(&s[start..end], fill);
-        let p = V3::new(ld(input.position[0], 0.0), ld(input.position[1], 0.0), ld(input.position[2], 0.0));
-        let nrm = V3::new(ld(input.normal[0], 0.0), ld(input.normal[1], 0.0), ld(input.normal[2], 1.0));
+        let p = load3::<L>(input.position, start..end, [0.0, 0.0, 0.0]);
+        let nrm = load3::<L>(input.normal, start..end, [0.0, 0.0, 1.0]);
         let back =
             if input.back_facing.is_empty() { L::mask_from(&[]) } else { L::mask_from(&input.back_facing[start..end]) };
         let mut surf = base;
         if let Some(t) = input.tint {
-            surf.diffuse = surf.diffuse.mul(V3::new(ld(t[0], 1.0), ld(t[1], 1.0), ld(t[2], 1.0)));
+            surf.diffuse = surf.diffuse.mul(load3::<L>(t, start..end, [1.0; 3]));
         }
         let terms = shade_point(lights, options, &eye_t, p, nrm, back, &surf);
         let c = sum_terms(&terms, options.terms);
@@ -241,6 +240,15 @@ fn kernel<L: Lanes + FromScalar<f32>>(
         c.z.store(&mut out[2][start..end]);
         start = end;
     }
+}
+
+/// The lanes `range` of three arrays; lanes past their end get `fill`.
+// A function, not a closure: a closure may stay out of line, compiled without the kernel's
+// target features, and would then call the lane intrinsics out of line too.
+#[inline(always)]
+fn load3<L: Lanes>(s: [&[f32]; 3], range: core::ops::Range<usize>, fill: [f32; 3]) -> V3<L> {
+    let (a, b) = (range.start, range.end);
+    V3::new(L::load(&s[0][a..b], fill[0]), L::load(&s[1][a..b], fill[1]), L::load(&s[2][a..b], fill[2]))
 }
 
 #[inline(always)]

@@ -9,27 +9,6 @@ use lighting_math::{Attenuation, Light};
 use material::{Camera, Draw, Frame, Material, Mesh, Output, ShadingMode};
 use std::sync::Arc;
 
-fn sphere(segments: u32, rings: u32) -> Mesh {
-    let mut m = Mesh::default();
-    for i in 0..=rings {
-        let theta = std::f32::consts::PI * i as f32 / rings as f32;
-        for j in 0..=segments {
-            let phi = std::f32::consts::TAU * j as f32 / segments as f32;
-            let n = Vec3::new(theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin());
-            m.positions.push(n);
-            m.normals.push(n);
-        }
-    }
-    let row = segments + 1;
-    for i in 0..rings {
-        for j in 0..segments {
-            let (a, b, c, d) = (i * row + j, (i + 1) * row + j, (i + 1) * row + j + 1, i * row + j + 1);
-            m.indices.extend([a, b, d, d, b, c]);
-        }
-    }
-    m
-}
-
 fn frame(mesh: &Arc<Mesh>, mode: ShadingMode, lights: usize, width: u32, height: u32) -> Frame {
     let lights = (0..lights)
         .map(|i| {
@@ -64,7 +43,7 @@ fn bench(c: &mut Criterion) {
         }
     };
     eprintln!("render-wgpu bench on {}", gpu.adapter_name());
-    let mesh = Arc::new(sphere(64, 32));
+    let mesh = Arc::new(raster_cpu::shapes::uv_sphere(1.0, 64, 32));
     let mut group = c.benchmark_group("wgpu_render_1280x720");
     group.sample_size(10);
     // The fixed cost of a frame: clear, read-back of colour and depth, CPU encoding.

@@ -60,11 +60,6 @@ impl F32x16 {
     }
 
     #[inline(always)]
-    fn bitwise(self, o: Self, f: impl Fn(__m512i, __m512i) -> __m512i) -> Self {
-        F32x16::from_bits(f(self.bits(), o.bits()))
-    }
-
-    #[inline(always)]
     fn cmp<const P: i32>(self, o: Self) -> M32x16 {
         M32x16(avx512!(_mm512_cmp_ps_mask::<P>(self.0, o.0)))
     }
@@ -155,7 +150,7 @@ impl Neg for F32x16 {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
-        self.bitwise(F32x16::lift(-0.0), |a, b| avx512!(_mm512_xor_si512(a, b)))
+        F32x16::from_bits(avx512!(_mm512_xor_si512(self.bits(), F32x16::lift(-0.0).bits())))
     }
 }
 
