@@ -110,7 +110,39 @@ impl Default for Camera {
     }
 }
 
+/// Why a camera cannot build a finite projection: which field, and why.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("camera {field}: {reason}")]
+pub struct CameraError {
+    /// The camera field at fault (`eye`, `target`, `up`, `near`, `far`, `fov_y_deg`).
+    pub field: &'static str,
+    /// What is wrong with it.
+    pub reason: String,
+}
+
 impl Camera {
+    /// Checks that the camera builds a finite projection: finite eye, target and up,
+    /// `0 < near < far` (both finite) and a field of view in (0°, 180°). Both backends refuse
+    /// a frame whose camera fails this.
+    pub fn validate(&self) -> Result<(), CameraError> {
+        let err = |field: &'static str, reason: String| Err(CameraError { field, reason });
+        for (field, v) in [("eye", self.eye), ("target", self.target), ("up", self.up)] {
+            if !v.is_finite() {
+                return err(field, format!("{v} is not finite"));
+            }
+        }
+        if !(self.near.is_finite() && self.near > 0.0) {
+            return err("near", format!("{} must be finite and > 0", self.near));
+        }
+        if !(self.far.is_finite() && self.far > self.near) {
+            return err("far", format!("{} must be finite and > near ({})", self.far, self.near));
+        }
+        if !(self.fov_y_deg.is_finite() && self.fov_y_deg > 0.0 && self.fov_y_deg < 180.0) {
+            return err("fov_y_deg", format!("{} must be in (0, 180) degrees", self.fov_y_deg));
+        }
+        Ok(())
+    }
+
     /// World to view space (right-handed, looking down −Z). When `up` is parallel to the view
     /// direction, another up axis is picked so the matrix stays finite.
     pub fn view(&self) -> Mat4 {

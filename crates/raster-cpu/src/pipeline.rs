@@ -42,24 +42,9 @@ pub(crate) fn check_output(o: &Output) -> Result<(), RasterError> {
     Ok(())
 }
 
-/// Checks that the camera builds a finite projection.
+/// Checks that the camera builds a finite projection ([`Camera::validate`]).
 pub(crate) fn check_camera(c: &Camera) -> Result<(), RasterError> {
-    let err = |field: &'static str, reason: String| Err(RasterError::Camera { field, reason });
-    for (field, v) in [("eye", c.eye), ("target", c.target), ("up", c.up)] {
-        if !v.is_finite() {
-            return err(field, format!("{v} is not finite"));
-        }
-    }
-    if !(c.near.is_finite() && c.near > 0.0) {
-        return err("near", format!("{} must be finite and > 0", c.near));
-    }
-    if !(c.far.is_finite() && c.far > c.near) {
-        return err("far", format!("{} must be finite and > near ({})", c.far, c.near));
-    }
-    if !(c.fov_y_deg.is_finite() && c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0) {
-        return err("fov_y_deg", format!("{} must be in (0, 180) degrees", c.fov_y_deg));
-    }
-    Ok(())
+    c.validate().map_err(|e| RasterError::Camera { field: e.field, reason: e.reason })
 }
 
 /// Runs the geometry stages: vertices and triangle setup for every valid draw.

@@ -269,20 +269,7 @@ fn depth_key(key: PipelineKey) -> PipelineKey {
 
 /// The camera must give a finite projection.
 fn check_camera(c: &material::Camera) -> Result<(), GpuError> {
-    let bad = |field: &str, reason: String| Err(GpuError::Frame(format!("camera {field}: {reason}")));
-    if !(c.eye.is_finite() && c.target.is_finite() && c.up.is_finite()) {
-        return bad("eye", "eye, target and up must be finite".into());
-    }
-    if !(c.near.is_finite() && c.near > 0.0) {
-        return bad("near", format!("{} must be finite and > 0", c.near));
-    }
-    if !(c.far.is_finite() && c.far > c.near) {
-        return bad("far", format!("{} must be finite and > near ({})", c.far, c.near));
-    }
-    if !(c.fov_y_deg.is_finite() && c.fov_y_deg > 0.0 && c.fov_y_deg < 180.0) {
-        return bad("fov_y_deg", format!("{} must be in (0, 180)", c.fov_y_deg));
-    }
-    Ok(())
+    c.validate().map_err(|e| GpuError::Frame(e.to_string()))
 }
 
 /// How the shader must write colours into a target of `format` for `encoding`.
