@@ -357,10 +357,8 @@ impl Rendered {
         depth: Vec<f32>,
         encoding: Encoding,
     ) -> Rendered {
-        let rgba8 = linear
-            .iter()
-            .flat_map(|c| [encoding.encode(c[0]), encoding.encode(c[1]), encoding.encode(c[2]), 255])
-            .collect();
+        let mut rgba8 = vec![0; linear.len() * 4];
+        crate::Encoder::new(encoding).row(&linear, &mut rgba8);
         Rendered { width, height, rgba8, linear, depth }
     }
 }

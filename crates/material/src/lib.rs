@@ -15,11 +15,13 @@
 //! assert_eq!(gold.diffuse(), Vec3::ZERO);
 //! ```
 
+pub mod encode;
 pub mod frame;
 pub mod mapping;
 pub mod material;
 pub mod presets;
 
+pub use encode::Encoder;
 pub use frame::{Camera, CameraError, Draw, Encoding, Frame, Mesh, MeshError, Output, Rendered, ShadingMode};
 pub use mapping::{MetallicRoughness, blinn_from_phong, blinn_shininess_from_roughness, phong_from_blinn};
 pub use material::{Material, MaterialError};

@@ -47,7 +47,6 @@
 
 mod bin;
 mod clip;
-mod encode;
 mod error;
 mod lights;
 mod pipeline;

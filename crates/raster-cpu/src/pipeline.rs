@@ -3,7 +3,6 @@
 
 use crate::bin::Bins;
 use crate::clip::ClipVolume;
-use crate::encode::Encoder;
 use crate::precision::Precision;
 use crate::raster::resolve;
 use crate::setup::{DrawInfo, SetupCtx, setup_draw};
@@ -13,6 +12,7 @@ use crate::tri::Tri;
 use crate::vertex::transform_draw;
 use crate::{MAX_PIXELS, MAX_SIDE, RasterError, RenderStats};
 use lighting_math::Lighting;
+use material::Encoder;
 use material::{Camera, Frame, Output, Rendered};
 use rayon::prelude::*;
 

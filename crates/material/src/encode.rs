@@ -1,4 +1,4 @@
-//! Fast 8-bit encoding, bit-identical to [`material::Encoding::encode`].
+//! Fast 8-bit encoding, bit-identical to [`Encoding::encode`]; every backend encodes through it.
 //!
 //! sRGB encoding calls `powf` per channel, which would dominate a 1080p frame. Instead, the
 //! smallest linear value reaching each 8-bit code is found once (by bisection over the `f32`
@@ -9,7 +9,7 @@
 //! does with the standard transfer function, which a test checks), every value is encoded by
 //! binary search among the thresholds instead.
 
-use material::Encoding;
+use crate::frame::Encoding;
 use std::sync::OnceLock;
 
 /// Bits dropped from an `f32` bit pattern to get its bucket.
@@ -61,7 +61,7 @@ fn tables() -> &'static Tables {
 
 /// Encodes linear channel values as the frame asks.
 #[derive(Clone, Copy)]
-pub(crate) struct Encoder {
+pub struct Encoder {
     encoding: Encoding,
     srgb: &'static Tables,
 }
