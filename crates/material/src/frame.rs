@@ -245,12 +245,6 @@ impl Mesh {
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }
-
-    /// The model-space bounding box `(min, max)`, or `None` for a mesh without vertices.
-    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
-        let first = *self.positions.first()?;
-        Some(self.positions.iter().fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))))
-    }
 }
 
 /// One mesh drawn with one transform, material and shading mode.
