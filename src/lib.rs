@@ -54,12 +54,14 @@
 
 pub use lighting_math;
 pub use material;
+pub use material::shapes;
 pub use scene;
 pub use scene::{glam, hecs};
 
 mod backend;
 mod error;
 mod output;
+pub mod prelude;
 
 pub use backend::{Backend, BackendChoice, Selected, select_backend};
 pub use error::Error;

@@ -20,6 +20,7 @@ pub mod frame;
 pub mod mapping;
 pub mod material;
 pub mod presets;
+pub mod shapes;
 
 pub use encode::Encoder;
 pub use frame::{Camera, CameraError, Draw, Encoding, Extras, Frame, Mesh, MeshError, Output, Rendered, ShadingMode};

@@ -12,8 +12,9 @@
 use criterion::{Criterion, criterion_main};
 use glam::{Mat4, Vec3};
 use lighting_math::{Attenuation, Light, SimdLevel};
+use material::shapes;
 use material::{Camera, Draw, Frame, Material, Output, ShadingMode};
-use raster_cpu::{Renderer, shapes};
+use raster_cpu::Renderer;
 use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Instant;

@@ -49,7 +49,7 @@
 //! let mut frame = Frame { output: Output { width: 64, height: 48, extras, ..Output::default() }, ..Frame::default() };
 //! frame.lights.push(Light::directional(Vec3::new(-1.0, -1.0, -1.0), Vec3::ONE, 1.0));
 //! frame.draws.push(Draw {
-//!     mesh: Arc::new(raster_cpu::shapes::uv_sphere(1.0, 24, 12)),
+//!     mesh: Arc::new(material::shapes::uv_sphere(1.0, 24, 12)),
 //!     transform: Mat4::IDENTITY,
 //!     material: Material::default(),
 //!     shading: ShadingMode::Phong,
@@ -72,7 +72,6 @@ mod raster;
 mod rows;
 mod setup;
 mod shade;
-pub mod shapes;
 mod simd;
 #[doc(hidden)]
 pub mod testing;

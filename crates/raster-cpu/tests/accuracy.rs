@@ -7,8 +7,9 @@ mod common;
 use common::{light, scene};
 use glam::Vec3;
 use lighting_math::SimdLevel;
+use material::shapes;
 use material::{Frame, Rendered, ShadingMode};
-use raster_cpu::{Renderer, render_reference, shapes};
+use raster_cpu::{Renderer, render_reference};
 
 const MODES: [ShadingMode; 3] = [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong];
 

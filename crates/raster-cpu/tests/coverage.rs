@@ -6,10 +6,11 @@ mod common;
 
 use common::{draw, empty_frame, screen_mesh, world_at};
 use glam::{Mat4, Vec3};
+use material::shapes;
 use material::{Camera, Frame, Material, Mesh, ShadingMode};
 use proptest::prelude::*;
+use raster_cpu::Renderer;
 use raster_cpu::testing::coverage;
-use raster_cpu::{Renderer, shapes};
 
 const W: u32 = 96;
 const H: u32 = 64;

@@ -7,8 +7,9 @@ mod common;
 use common::{scene, shiny};
 use glam::{Mat4, Vec3};
 use lighting_math::{Attenuation, Cone, Light};
+use material::shapes;
 use material::{Draw, ShadingMode};
-use raster_cpu::{Renderer, shapes};
+use raster_cpu::Renderer;
 use std::sync::Arc;
 
 fn lights() -> Vec<Light> {

@@ -5,8 +5,9 @@ mod common;
 
 use common::{draw, empty_frame, light, scene, screen_mesh};
 use glam::{Mat4, Vec3};
+use material::shapes;
 use material::{Encoding, Material, Mesh, Rendered, ShadingMode};
-use raster_cpu::{RasterError, Renderer, render_reference, shapes};
+use raster_cpu::{RasterError, Renderer, render_reference};
 
 #[test]
 fn output_and_camera_errors() {

@@ -7,8 +7,9 @@ mod common;
 use common::{check_golden, draw, light, scene, shiny};
 use glam::{Mat4, Vec3};
 use lighting_math::{Light, Specular, TermSet, Viewer};
+use material::shapes;
 use material::{Encoding, ShadingMode};
-use raster_cpu::{Renderer, shapes};
+use raster_cpu::Renderer;
 
 const W: u32 = 160;
 const H: u32 = 120;

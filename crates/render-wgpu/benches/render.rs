@@ -43,7 +43,7 @@ fn bench(c: &mut Criterion) {
         }
     };
     eprintln!("render-wgpu bench on {}", gpu.adapter_name());
-    let mesh = Arc::new(raster_cpu::shapes::uv_sphere(1.0, 64, 32));
+    let mesh = Arc::new(material::shapes::uv_sphere(1.0, 64, 32));
     let mut group = c.benchmark_group("wgpu_render_1280x720");
     group.sample_size(10);
     // The fixed cost of a frame: clear, read-back of colour and depth, CPU encoding.

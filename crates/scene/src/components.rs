@@ -166,3 +166,9 @@ pub struct Name(pub String);
 /// Marks the camera to render from when the world has several.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ActiveCamera;
+
+/// Marks the camera [`crate::Scene`] placed itself to frame the meshes (see
+/// [`crate::Scene::reframe`]). It is used only while the world holds no other camera: any camera
+/// the program or a file spawns wins over it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FramingCamera;

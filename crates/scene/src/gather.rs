@@ -6,7 +6,9 @@ use lighting_math::{Light, LightKind, LightingOptions};
 use material::{Camera, Draw, Frame, Material, Output, ShadingMode};
 
 use crate::bounds::{Aabb, Frustum};
-use crate::components::{ActiveCamera, GlobalTransform, LightSource, MeshHandle, Name, Parent, Shading, Transform};
+use crate::components::{
+    ActiveCamera, FramingCamera, GlobalTransform, LightSource, MeshHandle, Name, Parent, Shading, Transform,
+};
 use crate::report::{GatherReport, LightCounts, Skipped};
 
 /// The per-frame settings that are not components: output, reflection-model options, back-face
@@ -41,16 +43,14 @@ fn world_matrix(world: &World, e: Entity) -> Option<Mat4> {
     (!placed).then_some(Mat4::IDENTITY)
 }
 
-/// The camera: the one marked [`ActiveCamera`], else the one with the lowest entity id; its
-/// eye, target and up are transformed by its global transform.
+/// The camera: the one marked [`ActiveCamera`], else the one with the lowest entity id, and the
+/// [`FramingCamera`] only when there is no other; its eye, target and up are transformed by its
+/// global transform.
 fn gather_camera(world: &World) -> (Camera, Option<Entity>) {
-    let mut cams: Vec<(bool, u32, Entity, Camera)> = world
-        .query::<(Entity, &Camera, Option<&ActiveCamera>)>()
-        .iter()
-        .map(|(e, c, a)| (a.is_none(), e.id(), e, *c))
-        .collect();
-    cams.sort_by_key(|c| (c.0, c.1));
-    let Some(&(_, _, e, cam)) = cams.first() else { return (Camera::default(), None) };
+    let mut q = world.query::<(Entity, &Camera, Option<&ActiveCamera>, Option<&FramingCamera>)>();
+    let best = q.iter().min_by_key(|(e, _, active, framing)| (framing.is_some(), active.is_none(), e.id()));
+    let Some((e, cam)) = best.map(|(e, c, ..)| (e, *c)) else { return (Camera::default(), None) };
+    drop(q);
     let Some(m) = world_matrix(world, e) else { return (cam, Some(e)) };
     let up = m.transform_vector3(cam.up).try_normalize().unwrap_or(cam.up);
     (Camera { eye: m.transform_point3(cam.eye), target: m.transform_point3(cam.target), up, ..cam }, Some(e))

@@ -62,8 +62,8 @@ pub mod spawn;
 
 pub use bounds::{Aabb, Frustum};
 pub use components::{
-    ActiveCamera, GlobalTransform, HierarchyError, LightSource, MeshHandle, Name, Parent, Shading, Transform,
-    set_parent,
+    ActiveCamera, FramingCamera, GlobalTransform, HierarchyError, LightSource, MeshHandle, Name, Parent, Shading,
+    Transform, set_parent,
 };
 pub use error::{ErrorKind, LoadError};
 pub use gather::{FrameSettings, build_frame, gather_frame, light_to_world};

@@ -8,7 +8,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use crate::bounds::Aabb;
-use crate::components::{ActiveCamera, LightSource, MeshHandle, Name};
+use crate::components::{ActiveCamera, FramingCamera, LightSource, MeshHandle, Name, Parent, Transform};
 use crate::error::{ErrorKind, LoadError};
 use crate::gather::{FrameSettings, build_frame};
 use crate::gltf::{GltfAsset, GltfReport, load_gltf};
@@ -24,8 +24,10 @@ pub enum CameraSource {
     SceneFile,
     /// A perspective camera of a glTF file.
     Gltf,
-    /// Placed to frame the bounds of every mesh.
+    /// Placed to frame the bounds of every mesh (a [`FramingCamera`]).
     Framed,
+    /// Set by the program ([`Scene::set_camera`]).
+    Program,
 }
 
 /// What loading found and left out.
@@ -49,6 +51,8 @@ pub struct Scene {
     pub settings: FrameSettings,
     /// What loading found.
     pub report: LoadReport,
+    /// The camera entity [`Scene::set_camera`] spawned.
+    program_camera: Option<hecs::Entity>,
 }
 
 /// The default lights of a glTF file that has none: a white directional key light coming from
@@ -85,8 +89,13 @@ fn world_bounds(world: &mut World) -> Option<Aabb> {
     q.iter().filter_map(|(h, g)| h.bounds()?.transformed(g.map_or(Mat4::IDENTITY, |g| g.0))).reduce(Aabb::union)
 }
 
+/// Whether the world holds a camera other than the [`FramingCamera`].
 fn has_camera(world: &World) -> bool {
-    world.query::<&Camera>().iter().next().is_some()
+    world.query::<&Camera>().without::<&FramingCamera>().iter().next().is_some()
+}
+
+fn framing_cameras(world: &World) -> Vec<hecs::Entity> {
+    world.query::<hecs::Entity>().with::<&FramingCamera>().iter().collect()
 }
 
 impl Scene {
@@ -98,7 +107,7 @@ impl Scene {
             camera: CameraSource::Framed,
             default_lights_added: false,
         };
-        Scene { world: World::new(), settings: FrameSettings::default(), report }
+        Scene { world: World::new(), settings: FrameSettings::default(), report, program_camera: None }
     }
 
     /// Loads a scene file (`.toml`) or a glTF file (`.gltf`, `.glb`).
@@ -199,25 +208,49 @@ impl Scene {
         };
     }
 
-    /// Places the framing camera again (after the output's aspect ratio changed); does nothing
-    /// when the camera is not [`CameraSource::Framed`].
+    /// Places the [`FramingCamera`] again, to frame the bounds of every mesh at the output's
+    /// aspect ratio. While the world holds any other camera there is none: the framing camera
+    /// is removed and nothing is placed, so that a camera the program spawns (before or after
+    /// this call) is always the one rendered from.
     pub fn reframe(&mut self) {
-        if has_camera(&self.world) && self.report.camera != CameraSource::Framed {
-            return;
-        }
-        let framed: Vec<_> = self
-            .world
-            .query::<(hecs::Entity, &Camera, &Name)>()
-            .iter()
-            .filter(|(_, _, n)| n.0 == "framing camera")
-            .map(|(e, ..)| e)
-            .collect();
-        for e in framed {
+        for e in framing_cameras(&self.world) {
             let _ = self.world.despawn(e);
+        }
+        if has_camera(&self.world) {
+            return;
         }
         let bounds = world_bounds(&mut self.world).unwrap_or(Aabb { min: Vec3::splat(-1.0), max: Vec3::ONE });
         let cam = frame_bounds(bounds, 45.0, self.settings.output.aspect());
-        self.world.spawn((cam, ActiveCamera, Name("framing camera".into())));
+        self.world.spawn((cam, FramingCamera, Name("framing camera".into())));
+    }
+
+    /// Renders from `camera` (in world space) from now on: the camera entity an earlier call
+    /// spawned is updated, any [`FramingCamera`] removed, and no other camera stays
+    /// [`ActiveCamera`]. Returns the camera's entity.
+    pub fn set_camera(&mut self, camera: Camera) -> hecs::Entity {
+        for e in framing_cameras(&self.world) {
+            let _ = self.world.despawn(e);
+        }
+        let ours = self.program_camera.filter(|&e| self.world.satisfies::<&Camera>(e));
+        let others: Vec<hecs::Entity> =
+            self.world.query::<hecs::Entity>().with::<&ActiveCamera>().iter().filter(|&e| Some(e) != ours).collect();
+        for e in others {
+            let _ = self.world.remove_one::<ActiveCamera>(e);
+        }
+        let e = match ours {
+            Some(e) => {
+                // Its own world-space placement: no transform of a former life applies.
+                let _ = self.world.remove_one::<Transform>(e);
+                let _ = self.world.remove_one::<Parent>(e);
+                let _ = self.world.remove_one::<crate::GlobalTransform>(e);
+                let _ = self.world.insert(e, (camera, ActiveCamera));
+                e
+            }
+            None => self.world.spawn((camera, ActiveCamera, Name("camera".into()))),
+        };
+        self.program_camera = Some(e);
+        self.report.camera = CameraSource::Program;
+        e
     }
 
     /// Sets the image size, re-framing the camera if it was placed automatically.

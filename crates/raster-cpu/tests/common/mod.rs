@@ -3,8 +3,8 @@
 
 use glam::{Mat4, Vec3, Vec4};
 use lighting_math::{Attenuation, Cone, Light};
+use material::shapes;
 use material::{Camera, Draw, Frame, Material, Mesh, Output, Rendered, ShadingMode};
-use raster_cpu::shapes;
 use std::path::PathBuf;
 use std::sync::Arc;
 

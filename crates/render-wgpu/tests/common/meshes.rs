@@ -6,7 +6,7 @@ use material::Mesh;
 
 // Not every test binary that includes `common` draws every shape.
 #[allow(unused_imports)]
-pub use raster_cpu::shapes::{cube, plane, uv_sphere as sphere};
+pub use material::shapes::{cube, plane, uv_sphere as sphere};
 
 /// `mesh` with a colour per vertex derived from its position.
 pub fn colored(mut mesh: Mesh) -> Mesh {

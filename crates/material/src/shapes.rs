@@ -1,11 +1,20 @@
-//! Small procedural meshes for tests, benchmarks and examples.
+//! Simple procedural meshes, for games, examples, tests and benchmarks, on either backend:
+//! [`uv_sphere`], [`cube`], [`plane`] and [`torus`].
 //!
-//! Every mesh is closed where its shape is (sphere, cube), shares vertices exactly between
-//! neighbouring triangles, and winds its triangles counter-clockwise seen from outside (the
-//! front face), so it suits watertightness and culling tests.
+//! Every mesh is closed where its shape is (sphere, cube, torus), shares vertices exactly
+//! between neighbouring triangles (except the cube, whose faces have their own normals), and
+//! winds its triangles counter-clockwise seen from outside (the front face), so it suits
+//! watertightness and culling tests. Normals are unit length.
+//!
+//! ```
+//! use material::shapes;
+//! let ring = shapes::torus(1.0, 0.25, 32, 12);
+//! assert_eq!(ring.triangle_count(), 2 * 32 * 12);
+//! ring.validate().unwrap();
+//! ```
 
+use crate::Mesh;
 use glam::Vec3;
-use material::Mesh;
 use std::f32::consts::PI;
 
 /// Appends triangle (a, b, c), swapped if needed so that its winding faces `outward`.
@@ -98,19 +107,66 @@ pub fn plane(size: f32, cells: u32) -> Mesh {
     m
 }
 
+/// A torus around the Y axis: the tube's centre circle has radius `major`, the tube radius
+/// `minor`; `segments` around the axis (≥ 3) and `sides` around the tube (≥ 3), with smooth
+/// normals. The seams share vertices, so the surface is closed.
+pub fn torus(major: f32, minor: f32, segments: u32, sides: u32) -> Mesh {
+    let (segments, sides) = (segments.max(3), sides.max(3));
+    let mut m = Mesh::default();
+    for i in 0..segments {
+        let u = 2.0 * PI * i as f32 / segments as f32;
+        let (su, cu) = u.sin_cos();
+        for j in 0..sides {
+            let v = 2.0 * PI * j as f32 / sides as f32;
+            let (sv, cv) = v.sin_cos();
+            let n = Vec3::new(cv * cu, sv, -cv * su);
+            m.positions.push(Vec3::new(major * cu, 0.0, -major * su) + minor * n);
+            m.normals.push(n);
+        }
+    }
+    let at = |i: u32, j: u32| (i % segments) * sides + j % sides;
+    for i in 0..segments {
+        for j in 0..sides {
+            let q = [at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)];
+            for t in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
+                // Outward: from the tube's centre circle towards the triangle.
+                let c: Vec3 = t.iter().map(|&k| m.positions[k as usize]).sum::<Vec3>() / 3.0;
+                let ring = Vec3::new(c.x, 0.0, c.z).normalize_or_zero() * major;
+                push_tri(&mut m, t, c - ring);
+            }
+        }
+    }
+    m
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn check_outward(m: &Mesh, centre_outward: bool) {
+    use std::collections::HashMap;
+
+    /// Checks validity, unit normals and that each triangle faces `outward(centroid)`.
+    fn check_outward(m: &Mesh, outward: impl Fn(Vec3) -> Vec3) {
         m.validate().unwrap();
+        assert!(m.normals.iter().all(|n| (n.length() - 1.0).abs() < 1e-5));
         for t in m.indices.chunks_exact(3) {
             let p = [t[0], t[1], t[2]].map(|i| m.positions[i as usize]);
             let n = (p[1] - p[0]).cross(p[2] - p[0]);
             assert!(n.length() > 0.0, "degenerate triangle {t:?}");
-            let out = if centre_outward { p[0] + p[1] + p[2] } else { Vec3::Y };
-            assert!(n.dot(out) > 0.0, "{t:?} faces inward");
+            assert!(n.dot(outward((p[0] + p[1] + p[2]) / 3.0)) > 0.0, "{t:?} faces inward");
         }
+    }
+
+    /// Every edge of a closed mesh is used exactly twice, once in each direction.
+    fn check_closed(m: &Mesh) {
+        let mut edges: HashMap<(u32, u32), i32> = HashMap::new();
+        for t in m.indices.chunks_exact(3) {
+            for k in 0..3 {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                *edges.entry((a.min(b), a.max(b))).or_default() += if a < b { 1 } else { -1 };
+            }
+        }
+        assert!(edges.values().all(|&v| v == 0), "an edge is open or used twice the same way");
     }
 
     #[test]
@@ -118,12 +174,22 @@ mod tests {
         let s = uv_sphere(2.0, 16, 8);
         assert_eq!(s.positions.len(), 2 + 16 * 7);
         assert_eq!(s.triangle_count(), 2 * 16 * 7);
-        check_outward(&s, true);
+        check_outward(&s, |c| c);
+        check_closed(&s);
         let c = cube(0.5);
         assert_eq!(c.triangle_count(), 12);
-        check_outward(&c, true);
+        check_outward(&c, |c| c);
         let p = plane(4.0, 3);
         assert_eq!(p.triangle_count(), 18);
-        check_outward(&p, false);
+        check_outward(&p, |_| Vec3::Y);
+        let t = torus(1.0, 0.25, 24, 8);
+        assert_eq!((t.positions.len(), t.triangle_count()), (24 * 8, 2 * 24 * 8));
+        check_outward(&t, |c| c - Vec3::new(c.x, 0.0, c.z).normalize() * 1.0);
+        check_closed(&t);
+        assert!(
+            t.positions
+                .iter()
+                .all(|p| ((Vec3::new(p.x, 0.0, p.z).length() - 1.0).powi(2) + p.y * p.y - 0.0625).abs() < 1e-5)
+        );
     }
 }
