@@ -46,7 +46,7 @@ fn main() -> Result<(), Error> {
         if let (Some(e), true) = (sphere, i == frames / 2) {
             let _ = scene.world.insert_one(e, Material::preset("ruby").unwrap_or_default());
         }
-        let (frame, report) = scene.frame();
+        let (frame, report) = scene.frame_report();
         let image = backend.render(&frame)?;
         let path = out.join(format!("frame-{i:03}.png"));
         kappa::save_png(&image, &path)?;

@@ -34,7 +34,7 @@ fn frame(scene: &mut scene::Scene, orbit: bool, width: u32, height: u32, n: u64)
             camera.eye = camera.target + if n == 0 { offset } else { rotated };
         }
     }
-    scene.frame().0
+    scene.frame()
 }
 
 /// The window and what draws into it.

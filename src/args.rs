@@ -1,96 +1,167 @@
-//! Command-line parsing (hand-rolled: three subcommands and a few options).
+//! The command line, parsed by clap: `render`, `bench` and `info`, each with `--help`.
 
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use kappa::BackendChoice;
-use kappa::material::ShadingMode;
+use kappa::lighting_math::{LightingOptions, Specular, TermSet, Viewer};
+use kappa::material::{MAX_IMAGE_SIDE, ShadingMode};
 use std::path::PathBuf;
 
-pub const USAGE: &str = "usage:
-  kappa render SCENE -o OUT.png [--backend cpu|wgpu|auto] [--width W] [--height H] [--shading flat|gouraud|phong]
-  kappa bench SCENE [--frames N] [--stages] [--backend cpu|wgpu|auto] [--width W] [--height H] [--shading MODE]
-  kappa info SCENE [--width W] [--height H] [--shading MODE]
-  kappa --help | --version
-
-SCENE is a scene file (.toml) or a glTF model (.gltf, .glb).
-
-bench prints the median and p95 frame time; with --stages, the median time of each stage
-(`stage NAME MS`: gather, then the backend's) and the last frame's counts (`count NAME N`); the
-peak resident memory (`peak_rss_mb X`, on Linux); and last `ms_per_frame MEDIAN`.";
-
-/// Options shared by the subcommands.
-pub struct Options {
-    pub scene: PathBuf,
-    pub backend: BackendChoice,
-    pub width: Option<u32>,
-    pub height: Option<u32>,
-    pub shading: Option<ShadingMode>,
+/// kappa renders scenes of classic local illumination (κ = c_a + I_d·c_d + I_s·c_s).
+///
+/// SCENE is a scene file (.toml) or a glTF model (.gltf, .glb).
+#[derive(Parser, Debug)]
+#[command(name = "kappa", version, about, long_about = None)]
+#[command(propagate_version = true, arg_required_else_help = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
 }
 
+#[derive(Subcommand, Debug)]
 pub enum Command {
-    Help,
-    Version,
-    Render { opts: Options, out: PathBuf },
-    Bench { opts: Options, frames: usize, stages: bool },
-    Info { opts: Options },
+    /// Render a scene to a PNG file.
+    Render {
+        #[command(flatten)]
+        opts: Options,
+        /// The PNG file to write.
+        #[arg(short = 'o', long = "output", value_name = "OUT.png")]
+        out: PathBuf,
+        /// The backend.
+        #[arg(long, value_name = "cpu|wgpu|auto", default_value = "auto", value_parser = backend)]
+        backend: BackendChoice,
+    },
+    /// Time frames of a scene: the median and p95, then `ms_per_frame MEDIAN` as the last line.
+    ///
+    /// With --stages, also the median time of each stage (`stage NAME MS`: gather, then the
+    /// backend's) and the last frame's counts (`count NAME N`); the peak resident memory
+    /// (`peak_rss_mb X`, on Linux) before the last line.
+    Bench {
+        #[command(flatten)]
+        opts: Options,
+        /// Frames measured (after up to 3 warm-up frames).
+        #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+        frames: u32,
+        /// Print the time of each stage and the frame's counts.
+        #[arg(long)]
+        stages: bool,
+        /// The backend.
+        #[arg(long, value_name = "cpu|wgpu|auto", default_value = "auto", value_parser = backend)]
+        backend: BackendChoice,
+    },
+    /// What was loaded, gathered and culled.
+    Info {
+        #[command(flatten)]
+        opts: Options,
+    },
 }
 
-fn size(flag: &str, v: &str) -> Result<u32, String> {
-    match v.parse::<u32>() {
-        Ok(n) if (1..=16384).contains(&n) => Ok(n),
-        _ => Err(format!("{flag} expects an integer from 1 to 16384, got `{v}`")),
-    }
+/// Options every subcommand takes.
+#[derive(Args, Debug)]
+pub struct Options {
+    /// The scene file (.toml) or glTF model (.gltf, .glb).
+    #[arg(value_name = "SCENE")]
+    pub scene: PathBuf,
+    /// Image width in pixels (default: the scene's).
+    #[arg(long, value_name = "W", value_parser = size)]
+    pub width: Option<u32>,
+    /// Image height in pixels (default: the scene's).
+    #[arg(long, value_name = "H", value_parser = size)]
+    pub height: Option<u32>,
+    /// Shade every object this way.
+    #[arg(long, value_name = "MODE")]
+    pub shading: Option<Shading>,
+    /// The terms summed into the colour, comma-separated (default: the scene's, else all).
+    #[arg(long, value_name = "ambient,diffuse,specular,emissive", value_parser = terms)]
+    pub terms: Option<TermSet>,
+    /// The specular model: (R·E)^σ or (N·H)^σ.
+    #[arg(long, value_name = "MODEL")]
+    pub specular: Option<SpecularArg>,
+    /// Where E points: to the eye from each point, or along the camera's axis.
+    #[arg(long, value_name = "VIEWER")]
+    pub viewer: Option<ViewerArg>,
 }
 
-pub fn parse(argv: &[String]) -> Result<Command, String> {
-    let Some(sub) = argv.first() else { return Err("missing command".into()) };
-    match sub.as_str() {
-        "-h" | "--help" | "help" => return Ok(Command::Help),
-        "-V" | "--version" => return Ok(Command::Version),
-        "render" | "bench" | "info" => {}
-        other => return Err(format!("unknown command `{other}`")),
-    }
-    let mut scene = None;
-    let (mut out, mut frames, mut stages) = (None, None, false);
-    let mut opts =
-        Options { scene: PathBuf::new(), backend: BackendChoice::Auto, width: None, height: None, shading: None };
-    let mut it = argv[1..].iter();
-    while let Some(a) = it.next() {
-        let mut value = |flag: &str| it.next().cloned().ok_or_else(|| format!("{flag} needs a value"));
-        match a.as_str() {
-            "-o" | "--output" if sub == "render" => out = Some(PathBuf::from(value(a)?)),
-            "--frames" if sub == "bench" => {
-                let v = value(a)?;
-                frames = Some(
-                    v.parse::<usize>()
-                        .ok()
-                        .filter(|n| (1..=1_000_000).contains(n))
-                        .ok_or_else(|| format!("--frames expects an integer from 1 to 1000000, got `{v}`"))?,
-                );
-            }
-            "--stages" if sub == "bench" => stages = true,
-            "--backend" if sub != "info" => {
-                opts.backend = value(a)?.parse().map_err(|e: kappa::Error| e.to_string())?
-            }
-            "--width" => opts.width = Some(size(a, &value(a)?)?),
-            "--height" => opts.height = Some(size(a, &value(a)?)?),
-            "--shading" => {
-                let v = value(a)?;
-                opts.shading = Some(
-                    ShadingMode::parse(&v)
-                        .ok_or_else(|| format!("--shading expects flat, gouraud or phong, got `{v}`"))?,
-                );
-            }
-            "-h" | "--help" => return Ok(Command::Help),
-            flag if flag.starts_with('-') && flag.len() > 1 => {
-                return Err(format!("unknown option `{flag}` for `{sub}`"));
-            }
-            path if scene.is_none() => scene = Some(PathBuf::from(path)),
-            extra => return Err(format!("unexpected argument `{extra}`")),
+impl Options {
+    /// `lighting` with the options given on the command line applied.
+    pub fn lighting(&self, lighting: LightingOptions) -> LightingOptions {
+        LightingOptions {
+            terms: self.terms.unwrap_or(lighting.terms),
+            specular: self.specular.map_or(lighting.specular, Into::into),
+            viewer: self.viewer.map_or(lighting.viewer, Into::into),
+            ..lighting
         }
     }
-    opts.scene = scene.ok_or_else(|| format!("`{sub}` needs a SCENE file"))?;
-    Ok(match sub.as_str() {
-        "render" => Command::Render { opts, out: out.ok_or("`render` needs -o OUT.png")? },
-        "bench" => Command::Bench { opts, frames: frames.unwrap_or(30), stages },
-        _ => Command::Info { opts },
-    })
+}
+
+/// `--shading`.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum Shading {
+    /// One colour per triangle.
+    Flat,
+    /// Lit per vertex, colours interpolated.
+    Gouraud,
+    /// Lit per pixel.
+    Phong,
+}
+
+impl From<Shading> for ShadingMode {
+    fn from(s: Shading) -> ShadingMode {
+        match s {
+            Shading::Flat => ShadingMode::Flat,
+            Shading::Gouraud => ShadingMode::Gouraud,
+            Shading::Phong => ShadingMode::Phong,
+        }
+    }
+}
+
+/// `--specular`.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum SpecularArg {
+    /// (R·E)^σ.
+    Phong,
+    /// (N·H)^σ, H = normalize(L + E).
+    Blinn,
+}
+
+impl From<SpecularArg> for Specular {
+    fn from(s: SpecularArg) -> Specular {
+        match s {
+            SpecularArg::Phong => Specular::Phong,
+            SpecularArg::Blinn => Specular::Blinn,
+        }
+    }
+}
+
+/// `--viewer`.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum ViewerArg {
+    /// E from each point to the eye.
+    Local,
+    /// E along the camera's backward axis everywhere.
+    Infinite,
+}
+
+impl From<ViewerArg> for Viewer {
+    fn from(v: ViewerArg) -> Viewer {
+        match v {
+            ViewerArg::Local => Viewer::Local,
+            ViewerArg::Infinite => Viewer::Infinite,
+        }
+    }
+}
+
+fn size(v: &str) -> Result<u32, String> {
+    match v.parse::<u32>() {
+        Ok(n) if (1..=MAX_IMAGE_SIDE).contains(&n) => Ok(n),
+        _ => Err(format!("expected an integer from 1 to {MAX_IMAGE_SIDE}")),
+    }
+}
+
+fn backend(v: &str) -> Result<BackendChoice, String> {
+    v.parse().map_err(|e: kappa::Error| e.to_string())
+}
+
+fn terms(v: &str) -> Result<TermSet, String> {
+    TermSet::from_names(v.split(',').map(str::trim).filter(|s| !s.is_empty()))
+        .map_err(|n| format!("`{n}` is not one of {}", TermSet::NAMES.join(", ")))
 }

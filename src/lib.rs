@@ -34,8 +34,8 @@
 //! for frame_number in 0..2 {
 //!     // Move the light each frame, then gather and render.
 //!     scene.world.get::<&mut Transform>(lamp).unwrap().translation.x = frame_number as f32 * 1.5;
-//!     let (frame, report) = scene.frame();
-//!     assert_eq!(report.draws, 1);
+//!     let frame = scene.frame();
+//!     assert_eq!(frame.draws.len(), 1);
 //!     backend.render_into(&frame, &mut image).unwrap();
 //!     let centre = ((24 * 64 + 32) * 4) as usize;
 //!     assert!(image.rgba8[centre] > 150 && image.rgba8[centre + 1] == 0, "the wall is lit red");
@@ -46,7 +46,7 @@
 //! assert_ne!(first, image.rgba8, "the light moved");
 //! // Swap the material: now the wall is green.
 //! scene.world.insert_one(wall, Material::preset("green_plastic").unwrap()).unwrap();
-//! let image = backend.render(&scene.frame().0).unwrap();
+//! let image = backend.render(&scene.frame()).unwrap();
 //! let centre = ((24 * 64 + 32) * 4) as usize;
 //! assert!(image.rgba8[centre + 1] > image.rgba8[centre]);
 //! // kappa::save_png(&image, std::path::Path::new("frame.png")) writes it out.

@@ -2,7 +2,9 @@
 
 mod args;
 
-use args::{Command, Options};
+use args::{Cli, Command, Options};
+use clap::Parser;
+use kappa::BackendChoice;
 use kappa::scene::Scene;
 use kappa::{Error, select_backend};
 use std::process::ExitCode;
@@ -13,15 +15,11 @@ fn main() -> ExitCode {
     std::panic::set_hook(Box::new(|info| {
         eprintln!("kappa: internal error (please report): {info}");
     }));
-    let argv: Vec<String> = std::env::args().skip(1).collect();
-    let cmd = match args::parse(&argv) {
+    let cli = match Cli::try_parse() {
         Ok(c) => c,
-        Err(msg) => {
-            eprintln!("kappa: {msg}\n\n{}", args::USAGE);
-            return ExitCode::from(2);
-        }
+        Err(e) => return parse_error(e),
     };
-    match run(cmd) {
+    match run(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("kappa: error: {e}");
@@ -30,18 +28,33 @@ fn main() -> ExitCode {
     }
 }
 
+/// `--help` and `--version` print and succeed; a bad command line is one `kappa:` line (clap's
+/// message, joined) on stderr, then the usage, and exit code 2.
+fn parse_error(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            eprintln!("kappa: missing command\n\n{}", e.render());
+            return ExitCode::from(2);
+        }
+        _ => {}
+    }
+    let text = e.render().to_string();
+    let (message, rest) = text.split_once("\n\n").unwrap_or((&text, ""));
+    let message: Vec<&str> = message.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
+    let message = message.join(" ");
+    eprintln!("kappa: {}\n\n{rest}", message.strip_prefix("error: ").unwrap_or(&message));
+    ExitCode::from(2)
+}
+
 fn run(cmd: Command) -> Result<(), Error> {
     match cmd {
-        Command::Help => {
-            println!("{}", args::USAGE);
-            Ok(())
-        }
-        Command::Version => {
-            println!("kappa {}", env!("CARGO_PKG_VERSION"));
-            Ok(())
-        }
-        Command::Render { opts, out } => render(&opts, &out),
-        Command::Bench { opts, frames, stages } => bench(&opts, frames, stages),
+        Command::Render { opts, out, backend } => render(&opts, backend, &out),
+        Command::Bench { opts, frames, stages, backend } => bench(&opts, backend, frames as usize, stages),
         Command::Info { opts } => info(&opts),
     }
 }
@@ -53,22 +66,23 @@ fn load(opts: &Options) -> Result<Scene, Error> {
         scene.set_size(opts.width.unwrap_or(o.width), opts.height.unwrap_or(o.height));
     }
     if let Some(mode) = opts.shading {
-        scene.force_shading(mode);
+        scene.force_shading(mode.into());
     }
+    scene.settings.lighting = opts.lighting(scene.settings.lighting);
     Ok(scene)
 }
 
-fn backend(opts: &Options) -> Result<Box<dyn kappa::Backend>, Error> {
-    let selected = select_backend(opts.backend)?;
+fn backend(choice: BackendChoice) -> Result<Box<dyn kappa::Backend>, Error> {
+    let selected = select_backend(choice)?;
     if let Some(note) = selected.fallback {
         eprintln!("kappa: {note}");
     }
     Ok(selected.backend)
 }
 
-fn render(opts: &Options, out: &std::path::Path) -> Result<(), Error> {
+fn render(opts: &Options, choice: BackendChoice, out: &std::path::Path) -> Result<(), Error> {
     let mut scene = load(opts)?;
-    let mut backend = backend(opts)?;
+    let mut backend = backend(choice)?;
     let (image, report) = kappa::render_scene(&mut scene, backend.as_mut())?;
     kappa::save_png(&image, out)?;
     println!(
@@ -106,10 +120,10 @@ fn peak_rss_mb() -> Option<f64> {
     Some(kib / 1024.0)
 }
 
-fn bench(opts: &Options, frames: usize, stages: bool) -> Result<(), Error> {
+fn bench(opts: &Options, choice: BackendChoice, frames: usize, stages: bool) -> Result<(), Error> {
     let mut scene = load(opts)?;
-    let mut backend = backend(opts)?;
-    let (frame, report) = scene.frame();
+    let mut backend = backend(choice)?;
+    let (frame, report) = scene.frame_report();
     println!(
         "scene: {} ({}x{}, {} draws, {} triangles, {} lights)",
         opts.scene.display(),
@@ -125,7 +139,7 @@ fn bench(opts: &Options, frames: usize, stages: bool) -> Result<(), Error> {
     let mut image =
         kappa::material::Rendered { width: 0, height: 0, rgba8: Vec::new(), linear: Vec::new(), depth: Vec::new() };
     for _ in 0..warmup {
-        let (frame, _) = scene.frame();
+        let frame = scene.frame();
         backend.render_into(&frame, &mut image)?;
     }
     let mut times = Vec::with_capacity(frames);
@@ -133,7 +147,7 @@ fn bench(opts: &Options, frames: usize, stages: bool) -> Result<(), Error> {
     let mut stage_times: Vec<Vec<f64>> = Vec::with_capacity(frames);
     for _ in 0..frames {
         let start = Instant::now();
-        let (frame, _) = scene.frame();
+        let frame = scene.frame();
         let gathered = start.elapsed();
         backend.render_into(&frame, &mut image)?;
         std::hint::black_box(&image);
@@ -170,7 +184,7 @@ fn bench(opts: &Options, frames: usize, stages: bool) -> Result<(), Error> {
 
 fn info(opts: &Options) -> Result<(), Error> {
     let mut scene = load(opts)?;
-    let (frame, report) = scene.frame();
+    let (frame, report) = scene.frame_report();
     let r = &scene.report;
     println!("file: {}", r.file.display());
     println!("camera: {:?} (eye {}, target {})", r.camera, frame.camera.eye, frame.camera.target);

@@ -7,7 +7,7 @@ use std::path::Path;
 
 /// Gathers the scene's frame and renders it.
 pub fn render_scene(scene: &mut Scene, backend: &mut dyn Backend) -> Result<(Rendered, GatherReport), Error> {
-    let (frame, report) = scene.frame();
+    let (frame, report) = scene.frame_report();
     Ok((backend.render(&frame)?, report))
 }
 

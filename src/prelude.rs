@@ -13,7 +13,7 @@
 //! scene.world.spawn((LightSource(Light::point(Vec3::new(2.0, 2.0, 3.0), Vec3::ONE, 1.0)),));
 //! scene.set_camera(Camera { eye: Vec3::new(0.0, 0.0, 4.0), ..Camera::default() });
 //! let mut backend = select_backend(BackendChoice::Auto).unwrap().backend;
-//! let image = backend.render(&scene.frame().0).unwrap();
+//! let image = backend.render(&scene.frame()).unwrap();
 //! assert_eq!((image.width, image.height), (48, 32));
 //! ```
 

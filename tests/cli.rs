@@ -35,7 +35,7 @@ fn fails_with(args: &[&str], needle: &str) {
         .filter(|l| l.starts_with("kappa: ") && !l.contains("backend instead") && !l.contains("falling back"))
         .collect();
     assert_eq!(ours.len(), 1, "{err}");
-    assert!(ours[0].contains(needle) || err.contains(needle), "{err}");
+    assert!(ours[0].contains(needle), "the message line lacks `{needle}`: {err}");
 }
 
 #[test]
@@ -100,6 +100,56 @@ fn render_accepts_gltf_and_glb_models_and_every_shading_mode() {
         let img = image::open(&out).unwrap().to_rgb8();
         assert!(img.pixels().any(|p| p.0 != [0, 0, 0]), "{model}: all black");
     }
+}
+
+/// Renders the showcase at 96×72 with `extra` options; its RGB pixels.
+fn showcase_with(name: &str, extra: &[&str]) -> image::RgbImage {
+    let out = out_dir("options").join(format!("{name}.png"));
+    let mut args =
+        vec!["render", "assets/scenes/showcase.toml", "-o", out.to_str().unwrap(), "--width", "96", "--height", "72"];
+    args.extend_from_slice(extra);
+    let o = kappa(&args);
+    assert!(o.status.success(), "{extra:?}: {}", text(&o.stderr));
+    image::open(&out).unwrap().to_rgb8()
+}
+
+fn differing(a: &image::RgbImage, b: &image::RgbImage) -> usize {
+    a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count()
+}
+
+#[test]
+fn terms_specular_and_viewer_options_change_the_picture() {
+    let full = showcase_with("full", &[]);
+    let every = showcase_with("every", &["--terms", "ambient,diffuse,specular,emissive"]);
+    assert_eq!(differing(&full, &every), 0, "naming every term is the default");
+    let ambient = showcase_with("ambient", &["--terms", "ambient"]);
+    let diffuse = showcase_with("diffuse", &["--terms", "diffuse"]);
+    assert!(differing(&full, &ambient) > 500 && differing(&ambient, &diffuse) > 500);
+    // Ambient alone is darker than everything at every pixel.
+    let sum = |img: &image::RgbImage| img.pixels().map(|p| p.0.iter().map(|&c| c as u64).sum::<u64>()).sum::<u64>();
+    assert!(sum(&ambient) * 2 < sum(&full), "ambient alone is not darker");
+    let phong = showcase_with("phong-specular", &["--specular", "phong"]);
+    let blinn = showcase_with("blinn-specular", &["--specular", "blinn"]);
+    assert!(differing(&phong, &blinn) > 50, "--specular had no effect");
+    let infinite = showcase_with("infinite", &["--viewer", "infinite"]);
+    assert!(differing(&full, &infinite) > 50, "--viewer had no effect");
+}
+
+#[test]
+fn help_for_each_subcommand_and_version() {
+    for sub in ["render", "bench", "info"] {
+        let o = kappa(&[sub, "--help"]);
+        let s = text(&o.stdout);
+        assert!(o.status.success(), "{sub} --help: {}", text(&o.stderr));
+        assert!(s.contains("Usage: kappa ") && s.contains("--width") && s.contains("<SCENE>"), "{sub}: {s}");
+    }
+    assert!(text(&kappa(&["render", "--help"]).stdout).contains("--terms"));
+    assert!(text(&kappa(&["bench", "--help"]).stdout).contains("--stages"));
+    let o = kappa(&["--version"]);
+    assert!(o.status.success());
+    assert_eq!(text(&o.stdout).trim(), format!("kappa {}", env!("CARGO_PKG_VERSION")));
+    let o = kappa(&["--help"]);
+    assert!(o.status.success() && text(&o.stdout).contains("render") && text(&o.stdout).contains("bench"));
 }
 
 #[test]
@@ -235,24 +285,41 @@ fn bench_stages_prints_every_stage_the_peak_memory_and_still_ends_with_ms_per_fr
     let s = text(&o.stdout);
     assert!(o.status.success() && !s.contains("stage ") && !s.contains("count "), "{s}");
     assert!(!cfg!(target_os = "linux") || s.contains("peak_rss_mb "), "{s}");
-    fails_with(&["render", "assets/scenes/showcase.toml", "-o", "x.png", "--stages"], "unknown option `--stages`");
+    fails_with(
+        &["render", "assets/scenes/showcase.toml", "-o", "x.png", "--stages"],
+        "unexpected argument '--stages' found",
+    );
 }
 
 #[test]
 fn bad_arguments_exit_non_zero_with_one_message() {
     fails_with(&[], "missing command");
-    fails_with(&["draw", "x.toml"], "unknown command `draw`");
-    fails_with(&["render", "assets/scenes/showcase.toml"], "needs -o");
-    fails_with(&["render", "-o", "x.png"], "needs a SCENE");
-    fails_with(&["render", "assets/scenes/showcase.toml", "-o", "x.png", "--width", "0"], "--width expects an integer");
+    fails_with(&["draw", "x.toml"], "unrecognized subcommand 'draw'");
+    fails_with(&["render", "assets/scenes/showcase.toml"], "required arguments were not provided: --output <OUT.png>");
+    fails_with(&["render", "-o", "x.png"], "required arguments were not provided: <SCENE>");
+    fails_with(
+        &["render", "assets/scenes/showcase.toml", "-o", "x.png", "--width", "0"],
+        "invalid value '0' for '--width <W>': expected an integer from 1 to 16384",
+    );
     fails_with(
         &["render", "assets/scenes/showcase.toml", "-o", "x.png", "--backend", "vulkan"],
         "unknown backend `vulkan`",
     );
-    fails_with(&["render", "assets/scenes/showcase.toml", "-o", "x.png", "--shading", "toon"], "--shading expects");
-    fails_with(&["bench", "assets/scenes/showcase.toml", "--frames", "0"], "--frames expects");
-    fails_with(&["info", "assets/scenes/showcase.toml", "--fast"], "unknown option `--fast`");
-    fails_with(&["info", "a.toml", "b.toml"], "unexpected argument `b.toml`");
+    fails_with(
+        &["render", "assets/scenes/showcase.toml", "-o", "x.png", "--shading", "toon"],
+        "invalid value 'toon' for '--shading <MODE>' [possible values: flat, gouraud, phong]",
+    );
+    fails_with(
+        &["bench", "assets/scenes/showcase.toml", "--frames", "0"],
+        "invalid value '0' for '--frames <FRAMES>': 0 is not in 1..=1000000",
+    );
+    fails_with(&["info", "assets/scenes/showcase.toml", "--fast"], "unexpected argument '--fast' found");
+    fails_with(&["info", "a.toml", "b.toml"], "unexpected argument 'b.toml' found");
+    fails_with(
+        &["render", "assets/scenes/showcase.toml", "-o", "x.png", "--terms", "ambient,glow"],
+        "`glow` is not one of ambient, diffuse, specular, emissive",
+    );
+    fails_with(&["render", "assets/scenes/showcase.toml", "-o", "x.png", "--viewer", "near"], "invalid value 'near'");
 }
 
 #[test]

@@ -46,6 +46,36 @@ impl TermSet {
     pub const SPECULAR: TermSet = TermSet { ambient: false, diffuse: false, specular: true, emissive: false };
     /// The emissive term only.
     pub const EMISSIVE: TermSet = TermSet { ambient: false, diffuse: false, specular: false, emissive: true };
+    /// No term (every point black).
+    pub const NONE: TermSet = TermSet { ambient: false, diffuse: false, specular: false, emissive: false };
+    /// The terms' names, as the scene file (`[shading] terms`) and the command line
+    /// (`--terms`) spell them.
+    pub const NAMES: [&'static str; 4] = ["ambient", "diffuse", "specular", "emissive"];
+
+    /// This set with the term named `name` (one of [`TermSet::NAMES`]) added; `None` for any
+    /// other name.
+    pub fn with_name(self, name: &str) -> Option<TermSet> {
+        let mut t = self;
+        match name {
+            "ambient" => t.ambient = true,
+            "diffuse" => t.diffuse = true,
+            "specular" => t.specular = true,
+            "emissive" => t.emissive = true,
+            _ => return None,
+        }
+        Some(t)
+    }
+
+    /// The set of the terms named in `names`; `Err` with the first unknown name.
+    ///
+    /// ```
+    /// use lighting_math::TermSet;
+    /// assert_eq!(TermSet::from_names(["diffuse", "ambient"]), Ok(TermSet { specular: false, emissive: false, ..TermSet::ALL }));
+    /// assert_eq!(TermSet::from_names(["glow"]), Err("glow"));
+    /// ```
+    pub fn from_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<TermSet, &'a str> {
+        names.into_iter().try_fold(TermSet::NONE, |t, n| t.with_name(n).ok_or(n))
+    }
 }
 
 impl Default for TermSet {

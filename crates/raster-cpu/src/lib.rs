@@ -88,10 +88,10 @@ use material::{Frame, Rendered};
 use pipeline::Buffers;
 use precision::Precision;
 
-/// The largest supported image side, in pixels.
-pub const MAX_SIDE: u32 = 16384;
-/// The largest supported image, in pixels.
-pub const MAX_PIXELS: u64 = 1 << 26;
+/// The largest image, in pixels (kappa's limit, shared by every backend).
+pub use material::MAX_IMAGE_PIXELS as MAX_PIXELS;
+/// The largest image side, in pixels (kappa's limit, shared by every backend).
+pub use material::MAX_IMAGE_SIDE as MAX_SIDE;
 
 /// Counts from the last frame a [`Renderer`] drew.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -16,7 +16,7 @@ use crate::simd::multiversion;
 use crate::tile::{BLOCK, Grid, TileRect, TileScratch, kind, slot};
 use crate::tri::LOCAL_BITS;
 use crate::vertex::{self, Vertices, Viewport};
-use crate::{MAX_PIXELS, MAX_SIDE, RasterError, RenderStats, StageTimes};
+use crate::{RasterError, RenderStats, StageTimes};
 use lighting_math::{Lighting, SimdLevel};
 use material::{Camera, Encoder, Frame, Output, Rendered, ShadingMode};
 use rayon::prelude::*;
@@ -49,16 +49,9 @@ pub(crate) struct Buffers {
     scratch: Vec<Mutex<TileScratch>>,
 }
 
-/// Checks the output size.
+/// Checks the output size (kappa's limits, shared by every backend).
 pub(crate) fn check_output(o: &Output) -> Result<(), RasterError> {
-    let (width, height) = (o.width, o.height);
-    if width == 0 || height == 0 {
-        return Err(RasterError::EmptyImage { width, height });
-    }
-    if width > MAX_SIDE || height > MAX_SIDE || width as u64 * height as u64 > MAX_PIXELS {
-        return Err(RasterError::TooLarge { width, height, max_side: MAX_SIDE, max_pixels: MAX_PIXELS });
-    }
-    Ok(())
+    Ok(o.validate()?)
 }
 
 /// Checks that the camera builds a finite projection ([`Camera::validate`]).

@@ -13,12 +13,12 @@ use raster_cpu::{RasterError, Renderer, render_reference};
 fn output_and_camera_errors() {
     let mut r = Renderer::new();
     let mut f = empty_frame(0, 10);
-    assert!(matches!(r.render(&f), Err(RasterError::EmptyImage { width: 0, height: 10 })));
+    assert!(matches!(r.render(&f), Err(RasterError::Output(material::OutputError::Empty { width: 0, height: 10 }))));
     f.output.width = 20_000;
-    assert!(matches!(r.render(&f), Err(RasterError::TooLarge { .. })));
+    assert!(matches!(r.render(&f), Err(RasterError::Output(material::OutputError::TooLarge { .. }))));
     f.output.width = 16384;
     f.output.height = 16384;
-    assert!(matches!(r.render(&f), Err(RasterError::TooLarge { .. })));
+    assert!(matches!(r.render(&f), Err(RasterError::Output(material::OutputError::TooLarge { .. }))));
     let mut f = empty_frame(8, 8);
     f.camera.near = 0.0;
     let e = r.render(&f).unwrap_err();

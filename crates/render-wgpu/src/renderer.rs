@@ -157,9 +157,8 @@ impl Renderer {
 
     fn check_frame(&self, frame: &Frame) -> Result<(), GpuError> {
         let (w, h) = (frame.output.width, frame.output.height);
-        if w == 0 || h == 0 {
-            return Err(GpuError::Frame(format!("output size {w}x{h} is empty: width and height must be at least 1")));
-        }
+        // kappa's limits first (the same for every backend), then the device's.
+        frame.output.validate().map_err(|e| GpuError::Frame(e.to_string()))?;
         let max = self.gpu.device.limits().max_texture_dimension_2d;
         for (what, v) in [("output width (pixels)", w), ("output height (pixels)", h)] {
             if v > max {

@@ -82,12 +82,17 @@ fn limits_and_bad_frames_are_errors() {
     let Some(mut gpu) = common::gpu("limits") else { return };
     let mesh = Arc::new(cube(0.5));
     let max = gpu.device().limits().max_texture_dimension_2d;
+    // The device's limit where it is below kappa's own (the same for every backend) …
     match gpu.render(&frame(max + 1, 4, Vec::new(), &mesh, ShadingMode::Flat)) {
-        Err(GpuError::LimitExceeded { needed, allowed, .. }) => {
+        Err(GpuError::LimitExceeded { needed, allowed, .. }) if max < material::MAX_IMAGE_SIDE => {
             assert_eq!((needed, allowed), (u64::from(max) + 1, u64::from(max)))
         }
-        other => panic!("expected LimitExceeded, got {other:?}"),
+        Err(GpuError::Frame(m)) if max >= material::MAX_IMAGE_SIDE => assert!(m.contains("too large"), "{m}"),
+        other => panic!("expected the device's or kappa's size limit (device max {max}), got {other:?}"),
     }
+    // … and kappa's limit in any case.
+    let err = gpu.render(&frame(material::MAX_IMAGE_SIDE + 1, 4, Vec::new(), &mesh, ShadingMode::Flat)).unwrap_err();
+    assert!(err.to_string().contains(&material::MAX_IMAGE_SIDE.to_string()), "{err}");
     assert!(matches!(gpu.render(&frame(0, 4, Vec::new(), &mesh, ShadingMode::Flat)), Err(GpuError::Frame(_))));
     let mut f = frame(8, 8, Vec::new(), &mesh, ShadingMode::Flat);
     f.camera.near = 0.0;

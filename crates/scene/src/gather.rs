@@ -29,8 +29,28 @@ fn name_of(world: &World, e: Entity) -> String {
     world.get::<&Name>(e).map(|n| n.0.clone()).unwrap_or_else(|_| format!("entity {}", e.id()))
 }
 
-fn skipped(world: &World, entity: Entity, reason: impl Into<String>) -> Skipped {
-    Skipped { entity, name: name_of(world, entity), reason: reason.into() }
+/// The lists of a [`GatherReport`] that name what was left out.
+#[derive(Clone, Copy)]
+enum List {
+    Culled,
+    Dropped,
+    Invalid,
+}
+
+/// Where gathering notes what it leaves out: into a report when one is asked for; otherwise
+/// nowhere, with no name looked up and no reason formatted.
+struct Notes<'r>(Option<&'r mut GatherReport>);
+
+impl Notes<'_> {
+    fn skip(&mut self, world: &World, entity: Entity, list: List, reason: impl FnOnce() -> String) {
+        let Some(r) = self.0.as_deref_mut() else { return };
+        let s = Skipped { entity, name: name_of(world, entity), reason: reason() };
+        match list {
+            List::Culled => r.culled_draws.push(s),
+            List::Dropped => r.dropped_lights.push(s),
+            List::Invalid => r.invalid.push(s),
+        }
+    }
 }
 
 /// The model-to-world matrix of an entity, or `None` when it has a transform or parent that
@@ -77,26 +97,26 @@ struct Visible {
     bounds: Aabb,
 }
 
-fn gather_draws(world: &World, settings: &FrameSettings, frustum: &Frustum, report: &mut GatherReport) -> Vec<Visible> {
+fn gather_draws(world: &World, settings: &FrameSettings, frustum: &Frustum, notes: &mut Notes) -> Vec<Visible> {
     let mut query = world.query::<(Entity, &MeshHandle, Option<&Material>, Option<&Shading>)>();
     let mut items: Vec<_> = query.iter().collect();
     items.sort_by_key(|(e, ..)| e.id());
     let mut visible = Vec::new();
     for (e, handle, mat, shading) in items {
         let Some(m) = world_matrix(world, e) else {
-            report.invalid.push(skipped(world, e, "on a parent cycle (no global transform)"));
+            notes.skip(world, e, List::Invalid, || "on a parent cycle (no global transform)".into());
             continue;
         };
         if let Err(err) = handle.validity() {
-            report.invalid.push(skipped(world, e, format!("invalid mesh: {err}")));
+            notes.skip(world, e, List::Invalid, || format!("invalid mesh: {err}"));
             continue;
         }
         let Some(bounds) = handle.bounds().and_then(|b| b.transformed(m)) else {
-            report.invalid.push(skipped(world, e, "mesh without finite vertices"));
+            notes.skip(world, e, List::Invalid, || "mesh without finite vertices".into());
             continue;
         };
         if !frustum.intersects(&bounds) {
-            report.culled_draws.push(skipped(world, e, "outside the view frustum"));
+            notes.skip(world, e, List::Culled, || "outside the view frustum".into());
             continue;
         }
         let draw = Draw {
@@ -110,25 +130,25 @@ fn gather_draws(world: &World, settings: &FrameSettings, frustum: &Frustum, repo
     visible
 }
 
-fn gather_lights(world: &World, visible: &[Visible], report: &mut GatherReport) -> Vec<Light> {
+fn gather_lights(world: &World, visible: &[Visible], notes: &mut Notes) -> Vec<Light> {
     let mut query = world.query::<(Entity, &LightSource)>();
     let mut items: Vec<_> = query.iter().collect();
     items.sort_by_key(|(e, _)| e.id());
     let mut lights = Vec::new();
     for (e, source) in items {
         let Some(m) = world_matrix(world, e) else {
-            report.invalid.push(skipped(world, e, "on a parent cycle (no global transform)"));
+            notes.skip(world, e, List::Invalid, || "on a parent cycle (no global transform)".into());
             continue;
         };
         let light = light_to_world(&source.0, m);
         if let Err(err) = light.validate() {
-            report.invalid.push(skipped(world, e, format!("invalid light in world space: {err}")));
+            notes.skip(world, e, List::Invalid, || format!("invalid light in world space: {err}"));
             continue;
         }
         if let (Some(range), Some(p)) = (light.range(), light.position())
             && !visible.iter().any(|v| v.bounds.distance_to(p) <= range)
         {
-            report.dropped_lights.push(skipped(world, e, format!("range {range} reaches no visible draw")));
+            notes.skip(world, e, List::Dropped, || format!("range {range} reaches no visible draw"));
             continue;
         }
         lights.push(light);
@@ -140,18 +160,30 @@ fn gather_lights(world: &World, visible: &[Visible], report: &mut GatherReport) 
 /// draw, and every draw whose world-space bounding box meets the view frustum.
 ///
 /// Run [`crate::propagate_transforms`] first; entities with a transform but no
-/// [`GlobalTransform`] are reported as invalid and left out.
-pub fn gather_frame(world: &World, settings: &FrameSettings) -> (Frame, GatherReport) {
+/// [`GlobalTransform`] are left out (see [`gather_frame_report`] for what was left out, and
+/// why: this function looks up no name and formats no reason).
+pub fn gather_frame(world: &World, settings: &FrameSettings) -> Frame {
+    gather(world, settings, Notes(None)).0
+}
+
+/// [`gather_frame`], and a report of what it gathered and left out (the names and reasons of
+/// culled draws, dropped lights and invalid entities).
+pub fn gather_frame_report(world: &World, settings: &FrameSettings) -> (Frame, GatherReport) {
     let mut report = GatherReport::default();
+    let (frame, camera) = gather(world, settings, Notes(Some(&mut report)));
+    report.camera = camera;
+    report.draws = frame.draws.len();
+    report.triangles = frame.draws.iter().map(|d| d.mesh.triangle_count()).sum();
+    report.lights = LightCounts::of(&frame.lights);
+    (frame, report)
+}
+
+fn gather(world: &World, settings: &FrameSettings, mut notes: Notes) -> (Frame, Option<Entity>) {
     let (camera, cam_entity) = gather_camera(world);
-    report.camera = cam_entity;
     let frustum = Frustum::from_view_projection(camera.view_projection(settings.output.aspect()));
-    let visible = gather_draws(world, settings, &frustum, &mut report);
-    let lights = gather_lights(world, &visible, &mut report);
+    let visible = gather_draws(world, settings, &frustum, &mut notes);
+    let lights = gather_lights(world, &visible, &mut notes);
     let draws: Vec<Draw> = visible.into_iter().map(|v| v.draw).collect();
-    report.draws = draws.len();
-    report.triangles = draws.iter().map(|d| d.mesh.triangle_count()).sum();
-    report.lights = LightCounts::of(&lights);
     let frame = Frame {
         camera,
         output: settings.output,
@@ -160,12 +192,18 @@ pub fn gather_frame(world: &World, settings: &FrameSettings) -> (Frame, GatherRe
         lights,
         draws,
     };
-    (frame, report)
+    (frame, cam_entity)
 }
 
-/// Runs every system in order: [`crate::propagate_transforms`], then [`gather_frame`]
-/// (entities on parent cycles end up in the report's invalid list).
-pub fn build_frame(world: &mut World, settings: &FrameSettings) -> (Frame, GatherReport) {
+/// Runs every system in order: [`crate::propagate_transforms`], then [`gather_frame`].
+pub fn build_frame(world: &mut World, settings: &FrameSettings) -> Frame {
     crate::propagate_transforms(world);
     gather_frame(world, settings)
+}
+
+/// [`build_frame`] with the report of [`gather_frame_report`] (entities on parent cycles end
+/// up in its invalid list).
+pub fn build_frame_report(world: &mut World, settings: &FrameSettings) -> (Frame, GatherReport) {
+    crate::propagate_transforms(world);
+    gather_frame_report(world, settings)
 }

@@ -7,7 +7,8 @@
 //! - Systems, plain functions over a [`hecs::World`]: [`propagate_transforms`], then
 //!   [`gather_frame`], which gathers the lights in world space and the draws inside the view
 //!   frustum into a [`material::Frame`] for any backend, dropping lights whose range reaches no
-//!   visible draw, and reports what it gathered and skipped ([`GatherReport`]).
+//!   visible draw; [`gather_frame_report`] also reports what it gathered and skipped
+//!   ([`GatherReport`]), at a cost [`gather_frame`] does not pay.
 //! - Loading: [`gltf`] (glTF 2.0, `.gltf` and `.glb`), [`scene_file`] (the scene-file format,
 //!   documented there), [`Scene`] (either, plus the settings of the frame).
 //!
@@ -16,7 +17,7 @@
 //! use glam::Vec3;
 //! use lighting_math::{Attenuation, Light};
 //! use material::{Camera, Material, Mesh};
-//! use scene::{build_frame, set_parent, FrameSettings, LightSource, MeshHandle, Transform};
+//! use scene::{build_frame_report, set_parent, FrameSettings, LightSource, MeshHandle, Transform};
 //!
 //! let mut world = hecs::World::new();
 //! let triangle = MeshHandle::new(Mesh {
@@ -34,14 +35,14 @@
 //! set_parent(&mut world, lamp, child).unwrap();
 //! world.spawn((Camera { eye: Vec3::new(1.0, 1.0, 5.0), target: Vec3::new(1.0, 1.0, 0.0), ..Camera::default() },));
 //!
-//! let (frame, report) = build_frame(&mut world, &FrameSettings::default());
+//! let (frame, report) = build_frame_report(&mut world, &FrameSettings::default());
 //! assert_eq!(report.draws, 1);
 //! assert_eq!(frame.draws[0].transform.transform_point3(Vec3::ZERO), Vec3::new(1.0, 1.0, 0.0));
 //! assert_eq!(frame.lights[0].position(), Some(Vec3::new(1.0, 1.0, 2.0)));
 //!
 //! // Change a component and gather again: move the parent; everything below it follows.
 //! world.get::<&mut Transform>(parent).unwrap().translation = Vec3::new(50.0, 0.0, 0.0);
-//! let (frame, report) = build_frame(&mut world, &FrameSettings::default());
+//! let (frame, report) = build_frame_report(&mut world, &FrameSettings::default());
 //! assert_eq!((report.draws, report.culled_draws.len()), (0, 1)); // now outside the frustum
 //! assert!(frame.lights.is_empty()); // and the light's range reaches no visible draw
 //! ```
@@ -66,7 +67,7 @@ pub use components::{
     Transform, set_parent,
 };
 pub use error::{ErrorKind, LoadError};
-pub use gather::{FrameSettings, build_frame, gather_frame, light_to_world};
+pub use gather::{FrameSettings, build_frame, build_frame_report, gather_frame, gather_frame_report, light_to_world};
 pub use gltf::{GltfAsset, GltfReport, load_gltf, load_gltf_slice};
 pub use propagate::{HierarchyReport, propagate_transforms};
 pub use report::{GatherReport, LightCounts, Skipped};

@@ -37,8 +37,10 @@ pub fn propagate_transforms(world: &mut World) -> HierarchyReport {
         }
     }
     let entities: Vec<Entity> = states.keys().copied().collect();
+    // One path buffer for every walk (no allocation per entity).
+    let mut path = Vec::new();
     for e in entities {
-        resolve(world, &mut states, e, &mut report);
+        resolve(world, &mut states, e, &mut path, &mut report);
     }
     for (e, state) in states {
         match state {
@@ -57,9 +59,15 @@ pub fn propagate_transforms(world: &mut World) -> HierarchyReport {
 }
 
 /// Resolves `start` and every ancestor it needs, iteratively (deep hierarchies cannot overflow
-/// the stack).
-fn resolve(world: &World, states: &mut HashMap<Entity, State>, start: Entity, report: &mut HierarchyReport) {
-    let mut path: Vec<(Entity, Mat4)> = Vec::new();
+/// the stack), walking up through `path` (left empty).
+fn resolve(
+    world: &World,
+    states: &mut HashMap<Entity, State>,
+    start: Entity,
+    path: &mut Vec<(Entity, Mat4)>,
+    report: &mut HierarchyReport,
+) {
+    path.clear();
     let mut at = start;
     let base = loop {
         match states.get(&at) {
@@ -83,7 +91,7 @@ fn resolve(world: &World, states: &mut HashMap<Entity, State>, start: Entity, re
         }
     };
     let mut global = base;
-    for (e, local) in path.into_iter().rev() {
+    for (e, local) in path.drain(..).rev() {
         global = global.map(|g| g * local);
         states.insert(e, global.map_or(State::Cyclic, State::Done));
     }

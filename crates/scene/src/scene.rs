@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use crate::bounds::Aabb;
 use crate::components::{ActiveCamera, FramingCamera, LightSource, MeshHandle, Name, Parent, Transform};
 use crate::error::{ErrorKind, LoadError};
-use crate::gather::{FrameSettings, build_frame};
+use crate::gather::{FrameSettings, build_frame, build_frame_report};
 use crate::gltf::{GltfAsset, GltfReport, load_gltf};
 use crate::report::GatherReport;
 use crate::scene_file::{SceneFile, parse_scene};
@@ -270,15 +270,21 @@ impl Scene {
         }
     }
 
-    /// The camera the next frame will use, after transform propagation.
+    /// The camera the next frame will use, after transform propagation, and its entity.
     pub fn camera(&mut self) -> (Camera, Option<hecs::Entity>) {
-        let (frame, report) = self.frame();
+        let (frame, report) = self.frame_report();
         (frame.camera, report.camera)
     }
 
-    /// Runs the systems and gathers the frame.
-    pub fn frame(&mut self) -> (Frame, GatherReport) {
+    /// Runs the systems and gathers the frame ([`build_frame`]).
+    pub fn frame(&mut self) -> Frame {
         build_frame(&mut self.world, &self.settings)
+    }
+
+    /// [`Scene::frame`], and the report of what was gathered and left out
+    /// ([`build_frame_report`]).
+    pub fn frame_report(&mut self) -> (Frame, GatherReport) {
+        build_frame_report(&mut self.world, &self.settings)
     }
 }
 

@@ -35,7 +35,7 @@ fn a_camera_spawned_after_set_size_wins_over_the_framing_camera() {
     // The case: a camera looking away from the triangle.
     let away = Camera { eye: Vec3::new(0.0, 0.0, 3.0), target: Vec3::new(0.0, 0.0, 10.0), ..Camera::default() };
     let e = scene.world.spawn((away,));
-    let (frame, report) = scene.frame();
+    let (frame, report) = scene.frame_report();
     assert_eq!(report.camera, Some(e));
     assert_eq!((frame.camera.eye, frame.camera.target), (away.eye, away.target));
     assert_eq!(report.draws, 0, "the triangle is behind the camera: culled");
@@ -52,7 +52,7 @@ fn the_framing_camera_frames_the_meshes_until_the_program_sets_one() {
     assert_eq!(framing_cameras(&scene), 1);
     let (framed, _) = scene.camera();
     assert!(framed.eye.length() > 1.0 && framed.target.length() < 1e-3, "looks at the triangle: {framed:?}");
-    let (_, report) = scene.frame();
+    let (_, report) = scene.frame_report();
     assert_eq!(report.draws, 1);
     scene.set_size(64, 32);
     assert_eq!(framing_cameras(&scene), 1, "re-placed, not duplicated");

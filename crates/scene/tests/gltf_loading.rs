@@ -167,7 +167,7 @@ fn perspective_cameras_load_and_orthographic_ones_are_reported() {
     assert!(a.report.ignored.iter().any(|s| s.contains("orthographic")));
     let mut scene = Scene::load(&model("khronos/Cameras.gltf")).unwrap();
     assert_eq!(scene.report.camera, scene::CameraSource::Gltf);
-    let (frame, _) = scene.frame();
+    let frame = scene.frame();
     assert!(close(frame.camera.eye, Vec3::new(0.5, 0.5, 3.0)));
     assert!(close((frame.camera.target - frame.camera.eye).normalize(), Vec3::NEG_Z));
 }
@@ -192,7 +192,7 @@ fn khr_lights_map_kind_colour_range_and_cone() {
 fn khr_lights_are_placed_in_world_space_by_their_nodes() {
     let mut scene = Scene::load(&model("lights.gltf")).unwrap();
     assert!(!scene.report.default_lights_added);
-    let (frame, report) = scene.frame();
+    let (frame, report) = scene.frame_report();
     assert_eq!(report.lights.total(), 4, "{report}");
     let pos: Vec<_> = frame.lights.iter().map(|l| l.position()).collect();
     assert!(close(pos[0].unwrap(), Vec3::new(2.0, 3.0, 2.0)));
@@ -208,7 +208,7 @@ fn a_model_without_lights_gets_default_lights_and_a_framing_camera() {
     let mut scene = Scene::load(&model("sphere.gltf")).unwrap();
     assert!(scene.report.default_lights_added);
     assert_eq!(scene.report.camera, scene::CameraSource::Framed);
-    let (frame, report) = scene.frame();
+    let (frame, report) = scene.frame_report();
     assert_eq!((report.draws, report.culled_draws.len()), (1, 0));
     assert_eq!(report.lights.directional + report.lights.ambient, 2);
     // The whole unit sphere is inside the view: every corner of its box projects inside NDC.
@@ -220,7 +220,7 @@ fn a_model_without_lights_gets_default_lights_and_a_framing_camera() {
     // A tall image re-frames farther away: the narrow horizontal field of view limits it.
     let before = frame.camera.eye.length();
     scene.set_size(400, 1600);
-    let (tall, _) = scene.frame();
+    let tall = scene.frame();
     assert!(tall.camera.eye.length() > 1.5 * before, "{} vs {before}", tall.camera.eye.length());
 }
 
@@ -232,7 +232,7 @@ fn every_khronos_sample_copied_loads() {
         let p = e.unwrap().path();
         if p.extension().is_some_and(|x| x == "gltf") {
             let mut s = Scene::load(&p).unwrap_or_else(|e| panic!("{e}"));
-            let (_, report) = s.frame();
+            let (_, report) = s.frame_report();
             assert!(report.draws > 0 && report.invalid.is_empty(), "{}: {report}", p.display());
             n += 1;
         }

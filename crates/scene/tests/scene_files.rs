@@ -1,7 +1,7 @@
 //! The scene-file format: every field, default and error.
 
 use glam::{Quat, Vec3};
-use lighting_math::{Attenuation, Cone, LightKind, LightingOptions, Specular, Viewer};
+use lighting_math::{Attenuation, Cone, LightKind, LightingOptions, Specular, TermSet, Viewer};
 use material::{Camera, Encoding, Material, Output, ShadingMode};
 use scene::{ErrorKind, Scene, SceneFile, parse_scene};
 use std::path::{Path, PathBuf};
@@ -107,6 +107,13 @@ fn shading_fields() {
     fails("[shading]\nmode = \"toon\"", "shading.mode", "is not one of");
     fails("[shading]\ntwo_sided = 1", "shading.two_sided", "expected true or false");
     fails("[shading]\nviewer = \"near\"", "shading.viewer", "\"local\", \"infinite\"");
+    assert_eq!(s.lighting.terms, TermSet::ALL, "every term by default");
+    let t = parse("[shading]\nterms = [\"specular\", \"ambient\"]").lighting.terms;
+    assert_eq!(t, TermSet { ambient: true, diffuse: false, specular: true, emissive: false });
+    assert_eq!(parse("[shading]\nterms = []").lighting.terms, TermSet::NONE);
+    fails("[shading]\nterms = [\"glow\"]", "shading.terms", "\"glow\" is not one of \"ambient\", \"diffuse\"");
+    fails("[shading]\nterms = \"diffuse\"", "shading.terms", "expected an array of strings, found a string");
+    fails("[shading]\nterms = [1]", "shading.terms", "expected an array of strings, found an integer in it");
 }
 
 #[test]
@@ -309,7 +316,7 @@ fn objects_are_placed_after_node_transforms_and_gltf_lights_join_the_scene() {
     std::fs::write(&path, text).unwrap();
     let mut s = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.report.camera, scene::CameraSource::SceneFile);
-    let (frame, report) = s.frame();
+    let (frame, report) = s.frame_report();
     // primitives.gltf's first vertex is at (10, 2, 0) in the asset; the object's R·S maps it to
     // (−1, 5, 0)·… : Rz(90°)·0.5·(10, 2, 0) = (−1, 5, 0), then T.
     let d = &frame.draws[0];
@@ -332,7 +339,7 @@ fn the_shipped_scenes_load() {
     for e in std::fs::read_dir(assets().join("scenes")).unwrap() {
         let p = e.unwrap().path();
         let mut s = Scene::load(&p).unwrap_or_else(|e| panic!("{e}"));
-        let (_, report) = s.frame();
+        let (_, report) = s.frame_report();
         assert!(report.draws > 0 && report.invalid.is_empty(), "{}: {report}", p.display());
     }
 }

@@ -6,7 +6,8 @@ use lighting_math::{Attenuation, Cone, Light, LightKind};
 use material::{Camera, Material, Mesh, ShadingMode};
 use scene::{
     ActiveCamera, FrameSettings, GlobalTransform, HierarchyError, HierarchyReport, LightCounts, LightSource,
-    MeshHandle, Name, Parent, Shading, Transform, build_frame, gather_frame, propagate_transforms, set_parent,
+    MeshHandle, Name, Parent, Shading, Transform, build_frame, build_frame_report, gather_frame_report,
+    propagate_transforms, set_parent,
 };
 use std::f32::consts::FRAC_PI_2;
 
@@ -83,7 +84,7 @@ fn cycles_are_refused_by_set_parent_and_detected_by_propagation() {
     let report = propagate_transforms(&mut w);
     assert!(report.cycles.contains(&a), "{report:?}");
     assert!(w.get::<&GlobalTransform>(a).is_err());
-    let (frame, gathered) = gather_frame(&w, &FrameSettings::default());
+    let (frame, gathered) = gather_frame_report(&w, &FrameSettings::default());
     assert!(frame.draws.is_empty());
     assert_eq!(gathered.invalid.len(), 1);
     assert!(gathered.invalid[0].name == "a" && gathered.invalid[0].reason.contains("cycle"));
@@ -96,7 +97,7 @@ fn draws_carry_world_transform_material_and_shading() {
     let a = w.spawn((tri(), Transform::from_translation(Vec3::new(0.5, 0.0, 0.0)), jade, Shading(ShadingMode::Flat)));
     w.spawn((tri(),)); // no transform: identity; no material: the default; no shading: the frame's
     let settings = FrameSettings { shading: ShadingMode::Gouraud, ..Default::default() };
-    let (frame, report) = build_frame(&mut w, &settings);
+    let (frame, report) = build_frame_report(&mut w, &settings);
     assert_eq!((report.draws, report.triangles), (2, 2));
     assert_eq!(frame.draws[0].transform, Mat4::from_translation(Vec3::new(0.5, 0.0, 0.0)));
     assert_eq!((frame.draws[0].material, frame.draws[0].shading), (jade, ShadingMode::Flat));
@@ -122,7 +123,7 @@ fn draws_outside_the_frustum_are_culled() {
     // A big mesh whose centre is outside but whose box reaches in.
     let big = w.spawn((tri(), Transform::from_translation(Vec3::new(10.0, 0.0, 0.0)).with_scale(Vec3::splat(30.0))));
     let _ = big;
-    let (frame, report) = build_frame(&mut w, &FrameSettings::default());
+    let (frame, report) = build_frame_report(&mut w, &FrameSettings::default());
     let culled: Vec<&str> = report.culled_draws.iter().map(|s| s.name.as_str()).collect();
     let expected: Vec<&str> = cases.iter().filter(|c| !c.2).map(|c| c.0).collect();
     assert_eq!(culled, expected);
@@ -147,7 +148,7 @@ fn lights_are_transformed_to_world_space() {
     ));
     let _ = sun;
     w.spawn((LightSource(Light::ambient(Vec3::ONE, 0.1)),)); // no transform: as given
-    let (frame, report) = build_frame(&mut w, &FrameSettings::default());
+    let (frame, report) = build_frame_report(&mut w, &FrameSettings::default());
     assert_eq!(report.lights, LightCounts { point: 0, spot: 1, directional: 1, ambient: 1 });
     let LightKind::Spot { position, direction, attenuation, cone } = frame.lights[0].kind else { panic!() };
     // Rotating −90° about X maps local +Z to world +Y and −Z to −Y.
@@ -174,7 +175,7 @@ fn lights_whose_range_reaches_no_visible_draw_are_dropped() {
     w.spawn((LightSource(Light::point(Vec3::new(0.0, 0.0, 1000.0), Vec3::ONE, 1.0)), Name("no range".into())));
     // A ranged light outside the frustum but reaching a visible draw stays.
     w.spawn((ranged(Vec3::new(0.0, 3.0, 0.0), 3.2), Name("off-screen but reaching".into())));
-    let (frame, report) = build_frame(&mut w, &FrameSettings::default());
+    let (frame, report) = build_frame_report(&mut w, &FrameSettings::default());
     let dropped: Vec<&str> = report.dropped_lights.iter().map(|s| s.name.as_str()).collect();
     assert_eq!(dropped, ["too short", "only reaches the culled draw"]);
     assert_eq!(frame.lights.len(), 3);
@@ -194,7 +195,7 @@ fn invalid_meshes_and_lights_are_reported_not_drawn() {
         Transform::default().with_scale(Vec3::ZERO),
         Name("squashed".into()),
     ));
-    let (frame, report) = build_frame(&mut w, &FrameSettings::default());
+    let (frame, report) = build_frame_report(&mut w, &FrameSettings::default());
     assert!(frame.draws.is_empty() && frame.lights.is_empty());
     let names: Vec<&str> = report.invalid.iter().map(|s| s.name.as_str()).collect();
     assert_eq!(names, ["bad mesh", "empty", "squashed"]);
@@ -209,13 +210,13 @@ fn the_active_camera_wins_and_cameras_follow_their_transform() {
     let rig = w.spawn((Transform::from_translation(Vec3::new(10.0, 0.0, 0.0)),));
     let cam = w.spawn((Camera::default(), ActiveCamera, Transform::default()));
     set_parent(&mut w, cam, rig).unwrap();
-    let (frame, report) = build_frame(&mut w, &FrameSettings::default());
+    let (frame, report) = build_frame_report(&mut w, &FrameSettings::default());
     assert_eq!(report.camera, Some(cam));
     assert!(
         close(frame.camera.eye, Vec3::new(10.0, 0.0, 5.0)) && close(frame.camera.target, Vec3::new(10.0, 0.0, 0.0))
     );
     // Without any camera: the default one, reported as None.
-    let (frame, report) = build_frame(&mut World::new(), &FrameSettings::default());
+    let (frame, report) = build_frame_report(&mut World::new(), &FrameSettings::default());
     assert_eq!((frame.camera, report.camera), (Camera::default(), None));
 }
 
@@ -223,6 +224,6 @@ fn the_active_camera_wins_and_cameras_follow_their_transform() {
 fn a_mirrored_object_keeps_its_box_for_culling() {
     let mut w = world();
     w.spawn((tri(), Transform::default().with_scale(Vec3::new(-1.0, 1.0, 1.0))));
-    let (frame, _) = build_frame(&mut w, &FrameSettings::default());
+    let frame = build_frame(&mut w, &FrameSettings::default());
     assert!(frame.draws[0].mirrored());
 }

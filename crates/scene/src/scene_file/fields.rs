@@ -144,6 +144,26 @@ impl<'a> Fields<'a> {
         }
     }
 
+    /// An array of strings.
+    pub fn strings(&mut self, key: &'a str) -> Result<Option<Vec<&'a str>>, LoadError> {
+        let Some(v) = self.get(key) else { return Ok(None) };
+        let Value::Array(a) = v else {
+            return Err(self.error(key, format!("expected an array of strings, found {}", type_name(v))));
+        };
+        let mut out = Vec::with_capacity(a.len());
+        for x in a {
+            match x {
+                Value::String(s) => out.push(s.as_str()),
+                other => {
+                    return Err(
+                        self.error(key, format!("expected an array of strings, found {} in it", type_name(other)))
+                    );
+                }
+            }
+        }
+        Ok(Some(out))
+    }
+
     /// One of `choices` (a string).
     pub fn choice<T: Copy>(&mut self, key: &'a str, choices: &[(&str, T)]) -> Result<Option<T>, LoadError> {
         let Some(s) = self.string(key)? else { return Ok(None) };

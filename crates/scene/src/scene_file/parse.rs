@@ -1,7 +1,7 @@
 //! The sections of a scene file → [`SceneFile`].
 
 use glam::{Quat, Vec3};
-use lighting_math::{Attenuation, Cone, Light, LightKind, LightingOptions, Specular, Viewer};
+use lighting_math::{Attenuation, Cone, Light, LightKind, LightingOptions, Specular, TermSet, Viewer};
 use material::{Camera, Encoding, Material, Output, ShadingMode};
 use std::path::{Path, PathBuf};
 
@@ -10,7 +10,7 @@ use crate::components::Transform;
 use crate::error::{ErrorKind, LoadError};
 
 /// The largest image side a scene file may ask for.
-pub const MAX_IMAGE_SIDE: u32 = 16384;
+pub use material::MAX_IMAGE_SIDE;
 
 /// One `[[object]]`.
 #[derive(Clone, Debug, PartialEq)]
@@ -119,8 +119,15 @@ fn shading(mut t: Fields) -> Result<(LightingOptions, bool, ShadingMode), LoadEr
     let two_sided = t.bool("two_sided")?.unwrap_or(false);
     let cull = t.bool("cull_back_faces")?.unwrap_or(false);
     let global_ambient = t.color("global_ambient")?.unwrap_or(Vec3::ZERO);
+    let terms = match t.strings("terms")? {
+        None => TermSet::ALL,
+        Some(names) => TermSet::from_names(names).map_err(|n| {
+            let known: Vec<String> = TermSet::NAMES.iter().map(|k| format!("\"{k}\"")).collect();
+            t.error("terms", format!("\"{n}\" is not one of {}", known.join(", ")))
+        })?,
+    };
     t.finish()?;
-    let opts = LightingOptions { specular, viewer, two_sided, global_ambient, ..LightingOptions::default() };
+    let opts = LightingOptions { specular, viewer, two_sided, global_ambient, terms };
     Ok((opts, cull, mode))
 }
 
