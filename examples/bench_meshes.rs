@@ -8,8 +8,17 @@
 //! node with POSITION, NORMAL (the exact sphere normals) and `u32` indices; the front faces are
 //! counter-clockwise seen from outside, as glTF has them.
 
+use clap::Parser;
 use std::f64::consts::PI;
 use std::path::PathBuf;
+
+/// Writes the benchmark scenes' generated meshes.
+#[derive(Parser, Debug)]
+struct Args {
+    /// The folder to write into (default: assets/bench/generated).
+    #[arg(value_name = "OUT_DIR")]
+    dir: Option<PathBuf>,
+}
 
 /// One generated mesh: file name, rings (from pole to pole) and segments (around the axis).
 /// A sphere of `rings × segments` has `2 · segments · (rings − 1)` triangles (the pole rows are
@@ -110,10 +119,8 @@ fn glb(name: &str, pos: &[[f32; 3]], idx: &[u32]) -> Vec<u8> {
 }
 
 fn main() -> std::process::ExitCode {
-    let dir = std::env::args()
-        .nth(1)
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/bench/generated"));
+    let dir =
+        Args::parse().dir.unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/bench/generated"));
     if let Err(e) = std::fs::create_dir_all(&dir) {
         eprintln!("bench_meshes: cannot create {}: {e}", dir.display());
         return std::process::ExitCode::FAILURE;

@@ -48,6 +48,21 @@ pub enum Command {
         #[arg(long, value_name = "cpu|wgpu|auto", default_value = "auto", value_parser = backend)]
         backend: BackendChoice,
     },
+    /// Show a scene live in a window: orbit, pan and zoom with the mouse; `h` prints the keys.
+    #[cfg(feature = "window")]
+    View {
+        #[command(flatten)]
+        opts: Options,
+        /// The backend (switch at run time with `g`).
+        #[arg(long, value_name = "cpu|wgpu|auto", default_value = "auto", value_parser = backend)]
+        backend: BackendChoice,
+        /// Quit after this many frames.
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        frames: Option<u64>,
+        /// After the last frame (see --frames), write it here as PNG.
+        #[arg(long, value_name = "OUT.png", requires = "frames")]
+        screenshot: Option<PathBuf>,
+    },
     /// What was loaded, gathered and culled.
     Info {
         #[command(flatten)]
@@ -61,10 +76,10 @@ pub struct Options {
     /// The scene file (.toml) or glTF model (.gltf, .glb).
     #[arg(value_name = "SCENE")]
     pub scene: PathBuf,
-    /// Image width in pixels (default: the scene's).
+    /// Image (or window) width in pixels (default: the scene's).
     #[arg(long, value_name = "W", value_parser = size)]
     pub width: Option<u32>,
-    /// Image height in pixels (default: the scene's).
+    /// Image (or window) height in pixels (default: the scene's).
     #[arg(long, value_name = "H", value_parser = size)]
     pub height: Option<u32>,
     /// Shade every object this way.

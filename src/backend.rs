@@ -138,7 +138,7 @@ fn wgpu() -> Result<Selected, Error> {
 
 /// True for adapters that rasterize on the CPU (Mesa's llvmpipe/lavapipe, SwiftShader, WARP):
 /// `auto` prefers kappa's own CPU backend to them.
-fn is_software(description: &str) -> bool {
+pub(crate) fn is_software(description: &str) -> bool {
     let d = description.to_ascii_lowercase();
     ["llvmpipe", "lavapipe", "swiftshader", "basic render"].iter().any(|s| d.contains(s))
 }

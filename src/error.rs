@@ -19,6 +19,10 @@ pub enum Error {
     /// The requested backend is not available (not compiled in, or no adapter).
     #[error("{0}")]
     Backend(String),
+    /// The window could not be opened or drawn into.
+    #[cfg(feature = "window")]
+    #[error("window: {0}")]
+    Window(String),
     /// The image could not be written.
     #[error("cannot write `{}`: {reason}", path.display())]
     Write {

@@ -60,12 +60,23 @@ pub use scene::{glam, hecs};
 
 mod backend;
 mod error;
+pub mod input;
+pub mod orbit;
 mod output;
 pub mod prelude;
+pub mod sheet;
+#[cfg(feature = "window")]
+pub mod window;
+
+#[cfg(all(feature = "window", not(any(feature = "cpu", feature = "wgpu"))))]
+compile_error!("the `window` feature needs a backend: enable `cpu` or `wgpu`");
 
 pub use backend::{Backend, BackendChoice, Selected, select_backend};
 pub use error::Error;
+pub use orbit::Orbit;
 pub use output::{render_scene, save_png};
+#[cfg(feature = "window")]
+pub use window::run;
 
 /// The README's Rust examples, compiled and run as doctests.
 #[cfg(doctest)]

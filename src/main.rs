@@ -1,6 +1,8 @@
 //! The `kappa` command: render, benchmark and inspect scenes.
 
 mod args;
+#[cfg(feature = "window")]
+mod view;
 
 use args::{Cli, Command, Options};
 use clap::Parser;
@@ -56,6 +58,8 @@ fn run(cmd: Command) -> Result<(), Error> {
         Command::Render { opts, out, backend } => render(&opts, backend, &out),
         Command::Bench { opts, frames, stages, backend } => bench(&opts, backend, frames as usize, stages),
         Command::Info { opts } => info(&opts),
+        #[cfg(feature = "window")]
+        Command::View { opts, backend, frames, screenshot } => view::view(&opts, backend, frames, screenshot),
     }
 }
 

@@ -17,6 +17,8 @@
 //! assert_eq!((image.width, image.height), (48, 32));
 //! ```
 
+pub use crate::Orbit;
+pub use crate::input::{Control, Input, Key};
 pub use crate::{Backend, BackendChoice, Error, Selected, render_scene, save_png, select_backend};
 pub use lighting_math::{Attenuation, Cone, Light, LightKind, LightingOptions, Specular, TermSet, Viewer};
 pub use material::shapes;
