@@ -55,6 +55,7 @@ impl Backend for raster_cpu::Renderer {
             ("pixels_lit", s.pixels_lit),
             ("lanes_shaded", s.lanes_shaded),
             ("pixel_lights", s.pixel_lights),
+            ("tile_jobs", s.tile_jobs),
         ]
     }
 }

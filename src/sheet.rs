@@ -48,12 +48,18 @@ pub fn compose(panels: &[Panel], columns: usize) -> Rendered {
         widths[i % columns] = widths[i % columns].max(p.image.width);
         heights[i / columns] = heights[i / columns].max(p.image.height + LABEL);
     }
-    let offsets = |sizes: &[u32]| -> Vec<u32> { sizes.iter().scan(GAP, |at, s| Some(std::mem::replace(at, *at + s + GAP))).collect() };
+    let offsets = |sizes: &[u32]| -> Vec<u32> {
+        sizes.iter().scan(GAP, |at, s| Some(std::mem::replace(at, *at + s + GAP))).collect()
+    };
     let (xs, ys) = (offsets(&widths), offsets(&heights));
     let width = GAP + widths.iter().map(|w| w + GAP).sum::<u32>();
     let height = GAP + heights.iter().map(|h| h + GAP).sum::<u32>();
-    let mut sheet =
-        Rendered { width, height, rgba8: [BACKGROUND[0], BACKGROUND[1], BACKGROUND[2], 255].repeat((width * height) as usize), ..Default::default() };
+    let mut sheet = Rendered {
+        width,
+        height,
+        rgba8: [BACKGROUND[0], BACKGROUND[1], BACKGROUND[2], 255].repeat((width * height) as usize),
+        ..Default::default()
+    };
     for (i, p) in panels.iter().enumerate() {
         let (x0, y0) = (xs[i % columns], ys[i / columns]);
         blit(&mut sheet, &p.image, x0, y0);

@@ -48,8 +48,15 @@ fn references_exist_for_every_golden_test() {
 fn the_readme_contact_sheet_shows_the_examples_goldens() {
     use kappa::material::Rendered;
     use kappa::sheet::{Panel, compose};
-    let names =
-        ["shading_modes", "light_types", "phong_terms", "shininess", "attenuation_and_cones", "materials", "small_game"];
+    let names = [
+        "shading_modes",
+        "light_types",
+        "phong_terms",
+        "shininess",
+        "attenuation_and_cones",
+        "materials",
+        "small_game",
+    ];
     let panels: Vec<Panel> = names
         .iter()
         .map(|name| {

@@ -22,7 +22,10 @@
 //! 3. **Binning**: each chunk sorts its triangles into [`TILE`]×[`TILE`] tiles right after
 //!    setting them up; a tile's list is its lists in every chunk, in submission order.
 //! 4. **Tiles**, in parallel (rayon), each in block-major buffers (16×16 blocks, 16-pixel
-//!    lane groups) of the thread's scratch:
+//!    lane groups) of the thread's scratch. A tile binned more than a quarter of a thread's
+//!    even share of the triangles (and at least 1024) is split into 32×32 parts (16×16 with
+//!    more than 4 threads), each its own job, so that one heavy tile does not hold up the
+//!    frame; every pixel sees the same triangles in the same order, so the image is the same.
 //!    - *depth*: coverage (exact edge functions, the top-left fill rule, pixel centres at
 //!      half-integers) and the depth test (less), 16 pixels at a time, into a visibility
 //!      buffer of triangle ids;
@@ -113,6 +116,9 @@ pub struct RenderStats {
     /// Light evaluations of the per-pixel (Phong) path: for each 16×16 block, its per-pixel
     /// lit pixels times the lights left after culling (by range, spot cone and facing).
     pub pixel_lights: usize,
+    /// Jobs of the parallel tile loop: one per tile, plus the extra parts of heavy tiles split
+    /// so that one tile does not hold up the frame (see the crate docs).
+    pub tile_jobs: usize,
     /// Where the frame's time went.
     pub stages: StageTimes,
 }

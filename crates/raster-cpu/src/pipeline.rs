@@ -13,7 +13,7 @@ use crate::rows::TileImage;
 use crate::setup::{CHUNK_TRIS, Chunk, DrawInfo, SetupCtx, setup_chunk};
 use crate::shade::{self, NONE, ShadeCtx, TileCounts};
 use crate::simd::multiversion;
-use crate::tile::{BLOCK, Grid, TileRect, TileScratch, kind, slot};
+use crate::tile::{BLOCK, Grid, Part, TileRect, TileScratch, kind, plan, slot};
 use crate::tri::LOCAL_BITS;
 use crate::vertex::{self, Vertices, Viewport};
 use crate::{RasterError, RenderStats, StageTimes};
@@ -47,6 +47,9 @@ pub(crate) struct Buffers {
     culler: Culler,
     /// One tile scratch per thread.
     scratch: Vec<Mutex<TileScratch>>,
+    /// Triangles binned per tile, and the jobs of the tile loop planned from them.
+    loads: Vec<u32>,
+    parts: Vec<Part>,
 }
 
 /// Checks the output size (kappa's limits, shared by every backend).
@@ -254,14 +257,18 @@ pub(crate) fn render_frame(
         grid,
         timers: [AtomicU64::new(0), AtomicU64::new(0), AtomicU64::new(0), AtomicU64::new(0)],
     };
-    let (chunks, scratch) = (&buf.chunks[..buf.n_chunks], &buf.scratch);
+    let chunks = &buf.chunks[..buf.n_chunks];
+    buf.loads.clear();
+    buf.loads.extend((0..grid.len()).map(|i| chunks.iter().map(|c| c.bins.tile(i).len() as u32).sum::<u32>()));
+    plan(&grid, &buf.loads, threads, &mut buf.parts);
+    let (parts, scratch) = (&buf.parts, &buf.scratch);
     let level = precision.simd_level();
-    let counts = (0..grid.len())
-        .into_par_iter()
-        .map(|i| {
+    let counts = parts
+        .par_iter()
+        .map(|&part| {
             let idx = rayon::current_thread_index().unwrap_or(0) % scratch.len();
             let mut s = scratch[idx].lock().unwrap_or_else(|e| e.into_inner());
-            render_tile(level, &ctx, &job, chunks, i, &outs, &mut s)
+            render_tile(level, &ctx, &job, chunks, part, &outs, &mut s)
         })
         .reduce(TileCounts::default, TileCounts::add);
     let ns = |k: usize| job.timers[k].load(Ordering::Relaxed) as f64 * 1e-6;
@@ -277,6 +284,7 @@ pub(crate) fn render_frame(
     stats.pixels_lit = counts.lit;
     stats.lanes_shaded = counts.lanes;
     stats.pixel_lights = counts.pixel_lights;
+    stats.tile_jobs = buf.parts.len();
     Ok(stats)
 }
 
@@ -304,12 +312,13 @@ impl TileJob {
 }
 
 multiversion! {
-    /// Renders tile `i`: depth resolve of its binned triangles, then shading, then its pixels out.
+    /// Renders one part of a tile (usually all of it): depth resolve of the tile's binned
+    /// triangles over the part's pixels, then shading, then its pixels out.
     fn render_tile(
         ctx: &ShadeCtx<'_>,
         job: &TileJob,
         chunks: &[Chunk],
-        i: usize,
+        part: Part,
         outs: &Outs<'_>,
         s: &mut TileScratch,
     ) -> TileCounts => render_tile_impl
@@ -321,11 +330,12 @@ fn render_tile_impl(
     ctx: &ShadeCtx,
     job: &TileJob,
     chunks: &[Chunk],
-    i: usize,
+    part: Part,
     outs: &Outs,
     s: &mut TileScratch,
 ) -> TileCounts {
-    let rect = job.grid.rect(i);
+    let (i, rect) = (part.tile as usize, part.rect);
+    let (local, whole) = part.local(&job.grid);
     let t = Instant::now();
     let mut counts = TileCounts::default();
     if chunks.iter().any(|c| !c.bins.tile(i).is_empty()) {
@@ -333,8 +343,13 @@ fn render_tile_impl(
         s.ids.fill(NONE);
         s.kind.fill(kind::EMPTY);
         for c in chunks {
-            for &id in c.bins.tile(i) {
-                resolve(ctx.tri(id), id, &rect, &mut s.z, &mut s.ids);
+            let (ids, boxes) = c.bins.tile_boxes(i);
+            for (&id, b) in ids.iter().zip(boxes) {
+                // A part of a heavy tile: the triangles outside it are skipped by their bounds.
+                let outside = b[0] > local[2] || b[2] < local[0] || b[1] > local[3] || b[3] < local[1];
+                if whole || !outside {
+                    resolve(ctx.tri(id), id, &rect, &mut s.z, &mut s.ids);
+                }
             }
         }
         let t = job.add(0, t);
