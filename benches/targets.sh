@@ -30,7 +30,7 @@ done
 out="$(RAYON_NUM_THREADS=2 "$kappa" bench assets/bench/geometry-sphere-1m.toml --frames "$FRAMES" --backend cpu --stages)"
 ms="$(field "$out" ms_per_frame)"
 awk -v m="$ms" 'BEGIN { printf "| geometry-bound, 1M triangles at 320x240: M triangles/s (%.1f ms) | %.1f | ≥ 60 |\n", m, 1e3 / m }'
-for s in phong-sphere-3k-1pt phong-sphere-3k-8pt phong-sphere-3k-64pt phong-bunny-70k-8pt phong-mixed-lights; do
+for s in phong-sphere-3k-1pt phong-sphere-3k-8pt phong-sphere-3k-64pt phong-bunny-70k-8pt phong-mixed-lights phong-heavy-tile-64pt; do
   one="$(RAYON_NUM_THREADS=1 "$kappa" bench "assets/bench/$s.toml" --frames "$FRAMES" --backend cpu --stages)"
   two="$(RAYON_NUM_THREADS=2 "$kappa" bench "assets/bench/$s.toml" --frames "$FRAMES" --backend cpu --stages)"
   awk -v s="$s" -v lanes="$(field "$two" "count lanes_shaded")" -v lit="$(field "$two" "count pixels_lit")" \

@@ -400,10 +400,20 @@ fn wgpu_backend_renders_or_says_there_is_no_adapter() {
         ]);
         assert!(o.status.success() && text(&o.stderr).contains("falling back to the cpu backend"));
     }
-    // With a software adapter only (lavapipe), `auto` prefers the CPU backend and says so.
-    let o = kappa(&["bench", "assets/models/sphere.gltf", "--frames", "1", "--width", "32", "--height", "32"]);
+    // `auto` takes the GPU only when it is real hardware: with a software adapter (lavapipe,
+    // llvmpipe), or none, it takes the CPU backend and says why.
+    let small = ["assets/models/sphere.gltf", "--frames", "1", "--width", "32", "--height", "32"];
+    let gpu = kappa(&[&["bench"][..], &small, &["--backend", "wgpu"]].concat());
+    let adapter = text(&gpu.stdout).lines().find(|l| l.starts_with("backend: ")).unwrap_or("").to_ascii_lowercase();
+    let o = kappa(&[&["bench"][..], &small, &["--backend", "auto"]].concat());
     assert!(o.status.success(), "{}", text(&o.stderr));
     let (out, err) = (text(&o.stdout), text(&o.stderr));
-    let software = err.contains("software rasterizer");
-    assert_eq!(out.contains("backend: cpu"), software || err.contains("falling back"), "{out}{err}");
+    if !gpu.status.success() {
+        assert!(out.contains("backend: cpu") && err.contains("falling back"), "no adapter: {out}{err}");
+    } else if ["llvmpipe", "lavapipe", "swiftshader"].iter().any(|s| adapter.contains(s)) {
+        assert!(out.contains("backend: cpu"), "auto took the software adapter ({adapter}): {out}");
+        assert!(err.contains("software rasterizer"), "auto did not say why: {err}");
+    } else {
+        assert!(out.contains("backend: wgpu"), "auto passed over a hardware adapter ({adapter}): {out}{err}");
+    }
 }

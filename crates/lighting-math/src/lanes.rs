@@ -189,12 +189,29 @@ mod tests {
     use super::*;
     use crate::real::Mask;
 
+    /// Whether this CPU runs `level`; when it does not, fails if `KAPPA_REQUIRE_SIMD` (`avx2`
+    /// or `avx512`, as CI sets it for its CPU) asks for that level or a higher one.
+    fn runs(level: crate::SimdLevel) -> bool {
+        let has = match level {
+            crate::SimdLevel::Avx512 => std::arch::is_x86_feature_detected!("avx512f"),
+            crate::SimdLevel::Avx2 => {
+                std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+            }
+            crate::SimdLevel::Scalar => true,
+        };
+        if let Ok(v) = std::env::var("KAPPA_REQUIRE_SIMD") {
+            let want = crate::SimdLevel::parse(&v).unwrap_or_else(|| panic!("KAPPA_REQUIRE_SIMD={v}: expected avx2 or avx512"));
+            assert!(has || want.lanes() < level.lanes(), "KAPPA_REQUIRE_SIMD={v}, but this CPU lacks {}", level.name());
+        }
+        has
+    }
+
     fn has_avx2() -> bool {
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        runs(crate::SimdLevel::Avx2)
     }
 
     fn has_avx512() -> bool {
-        std::arch::is_x86_feature_detected!("avx512f")
+        runs(crate::SimdLevel::Avx512)
     }
 
     /// Lane 0 of `f` applied to `x` in 8 lanes and (where available) in 16 lanes; `None` where

@@ -162,6 +162,45 @@ fn highlight_centre_and_width_for_every_sigma() {
     }
 }
 
+/// The half maximum of the highlight where the closed form puts it: s^σ = 1/2 at
+/// s = 2^(−1/σ). For Blinn (s = N·H) that is the normal at θ = acos(2^(−1/σ)) from H, in any
+/// direction (here across the plane of L and E, so that N·L stays positive); for Phong
+/// (s = R·E), turning N by θ within that plane turns R by 2θ, so at half that angle. Checked
+/// in f64 at the angle (to 10⁻⁹ plus what the f32 light and eye directions allow), and the lobe
+/// is above half just inside and below just outside.
+#[test]
+fn highlight_half_maximum_at_its_closed_form_angle() {
+    // The vectors of `cases::highlight`.
+    let l = DVec3::new(-0.4, 1.0, 0.3).normalize();
+    let e = DVec3::new(0.5, 0.8, -0.2).normalize();
+    let (l, e) = (l.as_vec3().as_dvec3(), e.as_vec3().as_dvec3());
+    for s in [Specular::Blinn, Specular::Phong] {
+        for sigma in [1.0f32, 2.0, 10.0, 100.0, 1e3, 1e4, 1e5, 1e6] {
+            let case = cases::highlight(s, sigma);
+            // The lobe's centre: H for Blinn, the normal that mirrors L onto E for Phong (the same).
+            let h = (l + e).normalize();
+            let dir = match s {
+                Specular::Blinn => l.cross(e).normalize(),
+                Specular::Phong => (l - h * l.dot(h)).normalize(),
+            };
+            let value = |theta: f64| {
+                let n = h * theta.cos() + dir * theta.sin();
+                case.lighting.shade_f64(DVec3::ZERO, n, false, &case.surface).specular.x / (LS * MS)
+            };
+            let mut half = (2f64).powf(-1.0 / sigma as f64).acos();
+            if s == Specular::Phong {
+                half *= 0.5;
+            }
+            let v = value(half);
+            // The light and eye directions are f32 (rounded by ~6·10⁻⁸): the lobe's slope there,
+            // about σ·θ/2 per radian, bounds what that moves the value.
+            let tol = 1e-9 + 1e-7 * sigma as f64 * half;
+            assert!((v - 0.5).abs() < tol, "{}: {v} at the half-maximum angle {half}", case.name);
+            assert!(value(half * 0.98) > 0.5 && value(half * 1.02) < 0.5, "{}: not the half maximum", case.name);
+        }
+    }
+}
+
 /// For σ < 1, s^σ is ill-conditioned as s → 0 (slope σ·s^(σ−1)); there the f32 result is
 /// checked by its backward error: it is (s + δ)^σ for some |δ| ≤ 16·EPS.
 #[test]

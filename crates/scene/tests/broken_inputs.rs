@@ -8,16 +8,16 @@ fn broken(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/broken").join(name)
 }
 
-/// (file, kind, place contains, reason contains)
+/// (file, kind, place, reason contains)
 const CASES: &[(&str, ErrorKind, &str, &str)] = &[
-    ("malformed_json.gltf", ErrorKind::Syntax, "", "not a glTF"),
-    ("wrong_type.gltf", ErrorKind::Syntax, "", "not a glTF"),
+    ("malformed_json.gltf", ErrorKind::Syntax, "line 1, column 53", "not a glTF"),
+    ("wrong_type.gltf", ErrorKind::Syntax, "line 34, column 19", "not a glTF"),
     ("accessor_past_view.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "needs 48 bytes"),
     ("huge_count.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "bufferView 0 has 36"),
     ("huge_sparse_count.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "exceeds the"),
     ("view_past_buffer.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "ends at byte 636"),
     ("index_out_of_range.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "index 7 at position 2 is out of range"),
-    ("node_cycle.gltf", ErrorKind::Gltf, "nodes[", "cycle"),
+    ("node_cycle.gltf", ErrorKind::Gltf, "nodes[0]", "cycle"),
     ("node_self_cycle.gltf", ErrorKind::Gltf, "nodes[0]", "cycle"),
     ("uri_parent_dir.gltf", ErrorKind::Gltf, "buffers[0]", "leaves the asset's folder"),
     ("uri_absolute.gltf", ErrorKind::Gltf, "buffers[0]", "absolute path"),
@@ -25,19 +25,19 @@ const CASES: &[(&str, ErrorKind, &str, &str)] = &[
     ("uri_missing_file.gltf", ErrorKind::Gltf, "buffers[0]", "cannot read"),
     ("bad_base64.gltf", ErrorKind::Gltf, "buffers[0]", "invalid base64"),
     ("buffer_too_short.gltf", ErrorKind::Gltf, "buffers[0]", "byteLength is 400"),
-    ("position_vec2.gltf", ErrorKind::Gltf, "", "POSITION\"].min: Invalid value"),
+    ("position_vec2.gltf", ErrorKind::Gltf, "meshes[0].primitives[0].attributes[\"POSITION\"].min", "Invalid value"),
     ("normal_vec2.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "NORMAL (accessor 2): type Vec2"),
     ("stride_too_small.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "POSITION (accessor 0): byteStride 4"),
     ("nan_position.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "POSITION: element 1 is not finite"),
-    ("required_extension.gltf", ErrorKind::Gltf, "", "KHR_draco_mesh_compression\": Unsupported extension"),
+    ("required_extension.gltf", ErrorKind::Gltf, "extensionsRequired[0]", "KHR_draco_mesh_compression\": Unsupported extension"),
     ("spot_cone_too_wide.gltf", ErrorKind::Gltf, "KHR_lights_punctual.lights[0]", "outer_deg"),
     ("camera_fov_too_wide.gltf", ErrorKind::Gltf, "cameras[0]", "yfov 4 is not in (0, π)"),
     ("no_scene.gltf", ErrorKind::Gltf, "scenes", "no scene"),
-    ("bad_node_index.gltf", ErrorKind::Gltf, "", "invalid glTF"),
+    ("bad_node_index.gltf", ErrorKind::Gltf, "scenes[0].nodes[0]", "Index out of bounds"),
     ("triangles_not_multiple_of_3.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "not a multiple of 3"),
-    ("truncated.glb", ErrorKind::Syntax, "", "not a glTF or GLB"),
-    ("not_a_glb.glb", ErrorKind::Syntax, "", "not a glTF or GLB"),
-    ("malformed.toml", ErrorKind::Syntax, "", "invalid TOML"),
+    ("truncated.glb", ErrorKind::Syntax, "GLB Json chunk", "not a glTF or GLB"),
+    ("not_a_glb.glb", ErrorKind::Syntax, "GLB header", "not a glTF or GLB"),
+    ("malformed.toml", ErrorKind::Syntax, "line 1, column 8", "invalid TOML"),
     ("unknown_field.toml", ErrorKind::Field, "camera.zoom", "unknown field"),
     ("wrong_type.toml", ErrorKind::Field, "camera.eye", "expected an array of 3 numbers, found a string"),
     ("non_finite.toml", ErrorKind::Field, "light[0].position", "not a finite number"),
@@ -58,7 +58,8 @@ fn every_broken_file_is_a_clear_error() {
             Ok(_) => failures.push(format!("{file}: loaded without error")),
             Err(e) => {
                 let shown = e.to_string();
-                let ok = e.kind == kind && e.place.contains(place) && e.reason.contains(reason) && shown.contains(file);
+                // Every case names its real place, exactly.
+                let ok = e.kind == kind && e.place == place && e.reason.contains(reason) && shown.contains(file);
                 if !ok {
                     failures.push(format!("{file}: got {:?} `{shown}`", e.kind));
                 }

@@ -239,3 +239,23 @@ fn every_khronos_sample_copied_loads() {
     }
     assert!(n >= 10);
 }
+
+/// `KHR_materials_emissive_strength` multiplies the emissive factor, and may be required.
+#[test]
+fn emissive_strength_scales_the_emissive_factor() {
+    let text = std::fs::read_to_string(model("khronos/Triangle.gltf")).unwrap();
+    let with = |material: &str, required: &str| {
+        let t = text
+            .replacen("\"indices\" : 0", "\"indices\" : 0, \"material\" : 0", 1)
+            .replacen("\"scene\" : 0,", &format!("\"scene\" : 0, \"materials\" : [{material}], {required}"), 1);
+        scene::load_gltf_slice(t.as_bytes(), &model("khronos/emissive.gltf")).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let emissive = |a: &GltfAsset| a.nodes[0].primitives[0].material.emissive();
+    let plain = with(r#"{ "emissiveFactor": [0.5, 0.25, 0.125] }"#, "");
+    assert_eq!(emissive(&plain), Vec3::new(0.5, 0.25, 0.125));
+    let strong = with(
+        r#"{ "emissiveFactor": [0.5, 0.25, 0.125], "extensions": { "KHR_materials_emissive_strength": { "emissiveStrength": 4.0 } } }"#,
+        r#""extensionsUsed": ["KHR_materials_emissive_strength"], "extensionsRequired": ["KHR_materials_emissive_strength"],"#,
+    );
+    assert_eq!(emissive(&strong), Vec3::new(2.0, 1.0, 0.5));
+}

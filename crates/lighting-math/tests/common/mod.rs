@@ -83,6 +83,11 @@ pub struct Measured {
 /// The SIMD levels this machine can run, lowest first.
 pub fn levels() -> Vec<SimdLevel> {
     let best = SimdLevel::best_available();
+    // CI names the level its CPU has: a test there must not pass by skipping it.
+    if let Ok(v) = std::env::var("KAPPA_REQUIRE_SIMD") {
+        let want = SimdLevel::parse(&v).unwrap_or_else(|| panic!("KAPPA_REQUIRE_SIMD={v}: expected avx2 or avx512"));
+        assert!(best.lanes() >= want.lanes(), "KAPPA_REQUIRE_SIMD={v}, but this CPU runs at most {}", best.name());
+    }
     [SimdLevel::Scalar, SimdLevel::Avx2, SimdLevel::Avx512].into_iter().filter(|l| l.lanes() <= best.lanes()).collect()
 }
 

@@ -13,8 +13,9 @@
 //! `COLOR_0` vertex colours, which multiply the diffuse colour; metallic-roughness factors
 //! through [`material::Material::from_metallic_roughness`] (a primitive without a material gets
 //! kappa's default material, 0.8 grey, rather than glTF's default fully-metallic one, which
-//! maps to no diffuse at all); `KHR_lights_punctual` lights ([`light`] documents the mapping);
-//! perspective cameras. Textures, skins, morph targets, animations and orthographic cameras are
+//! maps to no diffuse at all), the emissive factor times `KHR_materials_emissive_strength`;
+//! `KHR_lights_punctual` lights ([`light`] documents the mapping); perspective cameras. A file
+//! may require only those two extensions. Textures, skins, morph targets, animations and orthographic cameras are
 //! ignored and reported.
 
 pub mod accessor;
@@ -125,12 +126,31 @@ pub fn load_gltf(path: &Path) -> Result<GltfAsset, LoadError> {
 /// buffer URIs are looked up.
 pub fn load_gltf_slice(bytes: &[u8], path: &Path) -> Result<GltfAsset, LoadError> {
     let err = |kind, place: &str, reason: String| LoadError::new(path, kind, place, reason);
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| match e {
-        gltf::Error::Validation(_) => err(ErrorKind::Gltf, "", e.to_string()),
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| match &e {
+        // The first invalid element's JSON path is the place; the message lists every one.
+        gltf::Error::Validation(list) => {
+            // A path may carry the value (`extensionsRequired[0] = "…"`): the place is the path.
+            let place = list.first().map(|(p, _)| p.to_string()).unwrap_or_default();
+            let place = place.split(" = ").next().unwrap_or_default();
+            err(ErrorKind::Gltf, place, e.to_string())
+        }
+        gltf::Error::Deserialize(json) => {
+            let place = format!("line {}, column {}", json.line(), json.column());
+            err(ErrorKind::Syntax, &place, format!("not a glTF or GLB file: {e}"))
+        }
+        gltf::Error::Binary(b) => {
+            use gltf::binary::Error as B;
+            let place = match b {
+                B::ChunkLength { ty, .. } | B::ChunkType(ty) => format!("GLB {ty:?} chunk"),
+                B::UnknownChunkType(_) => "GLB chunk".to_string(),
+                B::Io(_) | B::Version(_) | B::Magic(_) | B::Length { .. } => "GLB header".to_string(),
+            };
+            err(ErrorKind::Syntax, &place, format!("not a glTF or GLB file: {e}"))
+        }
         _ => err(ErrorKind::Syntax, "", format!("not a glTF or GLB file: {e}")),
     })?;
     for ext in gltf.document.extensions_required() {
-        if ext != "KHR_lights_punctual" {
+        if !SUPPORTED_EXTENSIONS.contains(&ext) {
             return Err(err(ErrorKind::Gltf, "extensionsRequired", format!("extension `{ext}` is not supported")));
         }
     }
@@ -139,6 +159,9 @@ pub fn load_gltf_slice(bytes: &[u8], path: &Path) -> Result<GltfAsset, LoadError
         load_buffers(&gltf.document, gltf.blob.as_deref(), dir).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))?;
     build_asset(&gltf.document, &buffers).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))
 }
+
+/// The extensions a file may require: every other one is refused.
+const SUPPORTED_EXTENSIONS: [&str; 2] = ["KHR_lights_punctual", "KHR_materials_emissive_strength"];
 
 type Fail = (String, String);
 
@@ -200,7 +223,8 @@ fn material_of(prim: &gltf::Primitive) -> Result<Material, Fail> {
         base_color: Vec3::new(c[0], c[1], c[2]),
         metallic: pbr.metallic_factor(),
         roughness: pbr.roughness_factor(),
-        emissive: Vec3::from(m.emissive_factor()),
+        // KHR_materials_emissive_strength scales the emissive factor (HDR emission).
+        emissive: Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0),
     };
     Material::from_metallic_roughness(&mr).map_err(|e| (format!("materials[{index}]"), e.to_string()))
 }

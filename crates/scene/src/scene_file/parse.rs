@@ -47,10 +47,19 @@ pub struct SceneFile {
 const SHADING_MODES: &[(&str, ShadingMode)] =
     &[("flat", ShadingMode::Flat), ("gouraud", ShadingMode::Gouraud), ("phong", ShadingMode::Phong)];
 
+/// `line L, column C` (both from 1, columns in characters) of byte `offset` of `text`.
+fn line_column(text: &str, offset: usize) -> String {
+    let before = text.get(..offset).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    format!("line {line}, column {column}")
+}
+
 /// Parses scene-file text; `file` names it in errors and anchors relative mesh paths.
 pub fn parse_scene(text: &str, file: &Path) -> Result<SceneFile, LoadError> {
     let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-        LoadError::new(file, ErrorKind::Syntax, "", format!("invalid TOML: {}", e.to_string().trim_end()))
+        let place = e.span().map(|s| line_column(text, s.start)).unwrap_or_default();
+        LoadError::new(file, ErrorKind::Syntax, place, format!("invalid TOML: {}", e.to_string().trim_end()))
     })?;
     let mut root = Fields::new(&table, "", file);
     let camera = match root.table("camera")? {
