@@ -65,6 +65,9 @@ fn run(cmd: Command) -> Result<(), Error> {
 
 fn load(opts: &Options) -> Result<Scene, Error> {
     let mut scene = Scene::load(&opts.scene)?;
+    if scene.world.query::<&kappa::scene::MeshHandle>().iter().next().is_none() {
+        eprintln!("kappa: warning: {} has no objects: the image shows only the background", opts.scene.display());
+    }
     if opts.width.is_some() || opts.height.is_some() {
         let o = scene.settings.output;
         scene.set_size(opts.width.unwrap_or(o.width), opts.height.unwrap_or(o.height));
@@ -84,8 +87,27 @@ fn backend(choice: BackendChoice) -> Result<Box<dyn kappa::Backend>, Error> {
     Ok(selected.backend)
 }
 
+/// Refuses an output path that is one of the files the scene was loaded from.
+fn check_output_path(scene: &Scene, out: &std::path::Path) -> Result<(), Error> {
+    let same = |a: &std::path::Path| match (a.canonicalize(), out.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    let inputs = std::iter::once(scene.report.file.as_path()).chain(scene.report.gltf.iter().map(|(p, _)| p.as_path()));
+    for input in inputs {
+        if same(input) {
+            return Err(Error::Write {
+                path: out.to_path_buf(),
+                reason: format!("it is an input of the scene ({}): refusing to overwrite it", input.display()),
+            });
+        }
+    }
+    Ok(())
+}
+
 fn render(opts: &Options, choice: BackendChoice, out: &std::path::Path) -> Result<(), Error> {
     let mut scene = load(opts)?;
+    check_output_path(&scene, out)?;
     let mut backend = backend(choice)?;
     let (image, report) = kappa::render_scene(&mut scene, backend.as_mut())?;
     kappa::save_png(&image, out)?;

@@ -11,10 +11,22 @@ pub fn render_scene(scene: &mut Scene, backend: &mut dyn Backend) -> Result<(Ren
     Ok((backend.render(&frame)?, report))
 }
 
-/// Writes an RGBA8 image as PNG.
+/// Writes an RGBA8 image as PNG, atomically: into a temporary file beside `path`, renamed into
+/// place once complete, so that a failure never leaves a truncated file (nor destroys the file
+/// that was there).
 pub fn save_png(image: &Rendered, path: &Path) -> Result<(), Error> {
     let err = |reason: String| Error::Write { path: path.to_path_buf(), reason };
     let buf = image::RgbaImage::from_raw(image.width, image.height, image.rgba8.clone())
         .ok_or_else(|| err("the pixel buffer does not match the image size".into()))?;
-    buf.save_with_format(path, image::ImageFormat::Png).map_err(|e| err(e.to_string()))
+    let name = path.file_name().ok_or_else(|| err("not a file name".into()))?;
+    let mut tmp_name = std::ffi::OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".{}.tmp", std::process::id()));
+    let tmp = path.with_file_name(tmp_name);
+    let written = buf.save_with_format(&tmp, image::ImageFormat::Png).map_err(|e| e.to_string());
+    let renamed = written.and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
+    renamed.map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        err(e)
+    })
 }

@@ -38,6 +38,7 @@ fn fails_with(args: &[&str], needle: &str) {
     assert!(ours[0].contains(needle), "the message line lacks `{needle}`: {err}");
 }
 
+#[cfg(feature = "cpu")]
 #[test]
 fn render_writes_a_png_of_the_requested_size_with_lit_pixels() {
     let out = out_dir("render").join("showcase.png");
@@ -212,6 +213,7 @@ fn info_lists_culled_draws_and_dropped_lights() {
     assert!(s.contains("dropped lights: 1") && s.contains("light[0]: range 5 reaches no visible draw"), "{s}");
 }
 
+#[cfg(feature = "cpu")]
 #[test]
 fn bench_prints_the_backend_median_p95_and_a_last_line() {
     let o = kappa(&[
@@ -235,6 +237,7 @@ fn bench_prints_the_backend_median_p95_and_a_last_line() {
     assert!(ms > 0.0 && ms.is_finite());
 }
 
+#[cfg(feature = "cpu")]
 #[test]
 fn bench_stages_prints_every_stage_the_peak_memory_and_still_ends_with_ms_per_frame() {
     let o = kappa(&[
@@ -289,6 +292,58 @@ fn bench_stages_prints_every_stage_the_peak_memory_and_still_ends_with_ms_per_fr
         &["render", "assets/scenes/showcase.toml", "-o", "x.png", "--stages"],
         "unexpected argument '--stages' found",
     );
+}
+
+#[test]
+fn an_empty_scene_file_is_an_error_and_a_scene_without_objects_a_warning() {
+    fails_with(&["render", "assets/broken/empty.toml", "-o", "x.png"], "assets/broken/empty.toml: the file is empty");
+    let dir = out_dir("no-objects");
+    let scene = dir.join("lights-only.toml");
+    std::fs::write(&scene, "[[light]]\ntype = \"ambient\"\ncolor = [1, 1, 1]\n").unwrap();
+    let out = dir.join("lights-only.png");
+    let o = kappa(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--width", "8", "--height", "8"]);
+    let err = text(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("warning: ") && err.contains("has no objects"), "{err}");
+    assert!(out.exists());
+}
+
+#[test]
+fn outputs_never_overwrite_an_input_nor_leave_a_truncated_file() {
+    let dir = out_dir("nothing-lost");
+    // A copy of a model and a scene file that uses it.
+    let model = dir.join("sphere.gltf");
+    std::fs::copy(root().join("assets/models/sphere.gltf"), &model).unwrap();
+    let scene = dir.join("scene.toml");
+    std::fs::write(&scene, "[[object]]\nmesh = \"sphere.gltf\"\n").unwrap();
+    let before = std::fs::read(&model).unwrap();
+    for (input, out) in [(&scene, &scene), (&scene, &model), (&model, &model)] {
+        let o =
+            kappa(&["render", input.to_str().unwrap(), "-o", out.to_str().unwrap(), "--width", "8", "--height", "8"]);
+        let err = text(&o.stderr);
+        assert!(!o.status.success() && err.contains("refusing to overwrite"), "{input:?} -> {out:?}: {err}");
+    }
+    assert_eq!(std::fs::read(&model).unwrap(), before, "the model is unchanged");
+    assert!(std::fs::read_to_string(&scene).unwrap().contains("[[object]]"));
+    // A write that fails (the target is a folder) leaves no temporary file behind.
+    let folder = dir.join("a-folder.png");
+    std::fs::create_dir_all(&folder).unwrap();
+    let o =
+        kappa(&["render", scene.to_str().unwrap(), "-o", folder.to_str().unwrap(), "--width", "8", "--height", "8"]);
+    assert!(!o.status.success(), "wrote over a folder");
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name())
+        .filter(|n| n.to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+    // And a good write replaces the old file whole.
+    let out = dir.join("out.png");
+    std::fs::write(&out, b"old").unwrap();
+    let o = kappa(&["render", scene.to_str().unwrap(), "-o", out.to_str().unwrap(), "--width", "8", "--height", "8"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert_eq!(image::open(&out).unwrap().width(), 8);
 }
 
 #[test]
@@ -410,6 +465,8 @@ fn wgpu_backend_renders_or_says_there_is_no_adapter() {
     let (out, err) = (text(&o.stdout), text(&o.stderr));
     if !gpu.status.success() {
         assert!(out.contains("backend: cpu") && err.contains("falling back"), "no adapter: {out}{err}");
+    } else if !cfg!(feature = "cpu") {
+        assert!(out.contains("backend: wgpu"), "without the cpu backend, auto takes any adapter: {out}{err}");
     } else if ["llvmpipe", "lavapipe", "swiftshader"].iter().any(|s| adapter.contains(s)) {
         assert!(out.contains("backend: cpu"), "auto took the software adapter ({adapter}): {out}");
         assert!(err.contains("software rasterizer"), "auto did not say why: {err}");

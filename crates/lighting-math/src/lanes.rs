@@ -200,7 +200,8 @@ mod tests {
             crate::SimdLevel::Scalar => true,
         };
         if let Ok(v) = std::env::var("KAPPA_REQUIRE_SIMD") {
-            let want = crate::SimdLevel::parse(&v).unwrap_or_else(|| panic!("KAPPA_REQUIRE_SIMD={v}: expected avx2 or avx512"));
+            let want = crate::SimdLevel::parse(&v)
+                .unwrap_or_else(|| panic!("KAPPA_REQUIRE_SIMD={v}: expected avx2 or avx512"));
             assert!(has || want.lanes() < level.lanes(), "KAPPA_REQUIRE_SIMD={v}, but this CPU lacks {}", level.name());
         }
         has

@@ -52,6 +52,8 @@ fn every_required_preset_exists_and_is_valid() {
 }
 
 #[test]
+// The digits are the table's, cited verbatim (some exceed f32 precision).
+#[allow(clippy::excessive_precision)]
 fn values_match_the_published_table() {
     let check = |name: &str, a: [f32; 3], d: [f32; 3], s: [f32; 3], frac: f32| {
         let m = Material::preset(name).expect("preset");

@@ -37,7 +37,7 @@ fn render_on(threads: usize, frame: &Frame) -> (material::Rendered, raster_cpu::
     pool.install(|| {
         let mut r = Renderer::new();
         let image = r.render(frame).unwrap();
-        (image, r.last_stats().clone())
+        (image, r.last_stats())
     })
 }
 

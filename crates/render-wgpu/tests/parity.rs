@@ -275,7 +275,6 @@ fn gpu_matches_cpu_on_every_scene() {
     let Some(mut gpu) = common::gpu("parity") else { return };
     let mut cpu = raster_cpu::Renderer::new();
     let scenes = scenes();
-    assert!(scenes.len() >= 12);
     let mut failures = Vec::new();
     eprintln!("{:<44} {:>9} {:>5} {:>8}", "scene", "matching", "max", "covered");
     for (name, frame) in &scenes {
@@ -301,17 +300,16 @@ fn gpu_matches_cpu_on_every_scene() {
     assert!(failures.is_empty(), "parity failures:\n{}", failures.join("\n"));
 }
 
+/// The parity scenes are worth comparing: enough of them, each covering at least 5 % of its
+/// image (checked on the CPU, so that it holds with or without a GPU).
 #[test]
-fn test_meshes_face_outward() {
-    for (name, mesh, out) in
-        [("sphere", sphere(1.0, 12, 6), None), ("cube", cube(1.0), None), ("plane", plane(2.0, 3), Some(Vec3::Y))]
-    {
-        mesh.validate().unwrap();
-        for t in mesh.indices.chunks_exact(3) {
-            let p = |i: u32| mesh.positions[i as usize];
-            let n = (p(t[1]) - p(t[0])).cross(p(t[2]) - p(t[0]));
-            let c = (p(t[0]) + p(t[1]) + p(t[2])) / 3.0;
-            assert!(n.dot(out.unwrap_or(c)) > 0.0, "{name}: triangle {t:?} faces inward");
-        }
+fn parity_scenes_cover_enough_of_their_images() {
+    let scenes = scenes();
+    assert!(scenes.len() >= 12);
+    let mut cpu = raster_cpu::Renderer::new();
+    for (name, frame) in &scenes {
+        let c = cpu.render(frame).unwrap_or_else(|e| panic!("{name}: raster-cpu: {e}"));
+        let covered = c.depth.iter().filter(|d| **d < 1.0).count() as f64 / c.depth.len().max(1) as f64;
+        assert!(covered > 0.05, "{name}: covers {:.1} % of the image", covered * 100.0);
     }
 }

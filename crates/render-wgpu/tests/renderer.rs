@@ -70,11 +70,18 @@ fn ten_thousand_lights_are_all_summed() {
     let mut f = frame(16, 16, Vec::new(), &mesh, ShadingMode::Phong);
     f.draws[0].transform = Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2);
     f.output.encoding = Encoding::Linear;
-    // 10 000 ambient lights of 1e-4 each: 1.0 ⊗ m_a (0.8) only if every one of them is read.
-    f.lights = vec![Light::ambient(Vec3::ONE, 1e-4); 10_000];
+    // m_a = 1, and 10 000 ambient lights of 2⁻¹⁰ each: every partial sum is a multiple of 2⁻¹⁰
+    // below 16, exact in f32 whatever the order, so the sum is exactly 10 000 · 2⁻¹⁰, and one
+    // light missing (2⁻¹⁰ ≈ 0.001) shows.
+    f.draws[0].material = Material::new(Vec3::ONE, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, 1.0).unwrap();
+    let step = 2f32.powi(-10);
+    f.lights = vec![Light::ambient(Vec3::ONE, step); 10_000];
     let r = gpu.render(&f).expect("render");
     let centre = r.linear[8 * 16 + 8];
-    assert!((centre[0] - 0.8).abs() < 1e-3, "sum of 10000 lights: {centre:?}");
+    assert_eq!(centre, [10_000.0 * step; 3], "sum of 10 000 lights");
+    // And with the last light removed, exactly one step less.
+    f.lights.pop();
+    assert_eq!(gpu.render(&f).expect("render").linear[8 * 16 + 8], [9_999.0 * step; 3]);
 }
 
 #[test]
@@ -146,10 +153,19 @@ fn odd_sizes_read_back_unpadded_rows() {
             .filter(|(a, b)| a.iter().zip(*b).all(|(x, y)| x.abs_diff(*y) <= 2))
             .count();
         assert!(close as f64 >= 0.99 * (w * h) as f64, "{w}x{h}: {close} of {} pixels match the CPU", w * h);
+        // Where both cover a pixel their depths agree; only a few edge pixels (at most 1 %) may
+        // be covered by one backend alone.
+        let mut one_only = 0;
         for (dg, dc) in g.depth.iter().zip(&c.depth) {
             assert!((0.0..=1.0).contains(dg));
-            assert!((dg - dc).abs() < 1e-3 || (*dg == 1.0) != (*dc == 1.0), "depth {dg} vs {dc}");
+            match (*dg < 1.0, *dc < 1.0) {
+                (true, true) => assert!((dg - dc).abs() < 1e-3, "{w}x{h}: depth {dg} vs {dc}"),
+                (false, false) => {}
+                _ => one_only += 1,
+            }
         }
+        let allowed = ((w * h) as f64 * 0.01).ceil() as usize;
+        assert!(one_only <= allowed, "{w}x{h}: {one_only} pixels covered by one backend only (allowed {allowed})");
     }
 }
 

@@ -64,7 +64,7 @@ impl Transform {
 /// [`crate::propagate_transforms`], which reports the entities involved and gives them no
 /// [`GlobalTransform`].
 #[derive(Debug, PartialEq, Eq)]
-pub struct Parent(Entity);
+pub struct Parent(pub(crate) Entity);
 
 impl Parent {
     /// The parent entity.

@@ -143,6 +143,15 @@ impl Scene {
     pub fn from_scene_file(path: &Path) -> Result<Scene, LoadError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| LoadError::new(path, ErrorKind::Io, "", format!("cannot read: {e}")))?;
+        if text.trim().is_empty() {
+            // Every section has defaults, but an empty file is a mistake, not a scene.
+            return Err(LoadError::new(
+                path,
+                ErrorKind::Syntax,
+                "",
+                "the file is empty (a scene file needs at least one [[object]] or [[light]])",
+            ));
+        }
         let file = parse_scene(&text, path)?;
         Scene::from_parsed(&file, path)
     }

@@ -3,7 +3,7 @@
 use hecs::{Entity, World};
 use material::{Material, ShadingMode};
 
-use crate::components::{LightSource, Name, Shading, Transform, set_parent};
+use crate::components::{LightSource, Name, Parent, Shading, Transform};
 use crate::gltf::GltfAsset;
 
 /// Per-object overrides applied while spawning (a scene file's `[[object]]` fields).
@@ -25,23 +25,23 @@ pub fn spawn_asset(world: &mut World, asset: &GltfAsset, root: Transform, name: 
     let root_e = world.spawn((root, Name(name.to_string())));
     let mut node_entities: Vec<Entity> = Vec::with_capacity(asset.nodes.len());
     for node in &asset.nodes {
-        let e = world.spawn((node.transform, Name(format!("{name}/{}", node.name))));
+        // Parents come before their children (the loader orders the nodes so), and fresh
+        // entities cannot close a cycle: linked directly, without `set_parent`'s walk up the
+        // ancestors, which would make a deep chain quadratic.
+        let parent = node.parent.and_then(|p| node_entities.get(p).copied()).unwrap_or(root_e);
+        let e = world.spawn((node.transform, Name(format!("{name}/{}", node.name)), Parent(parent)));
         if let Some(light) = node.light {
             let _ = world.insert_one(e, LightSource(light));
         }
         if let Some(cam) = node.camera {
             let _ = world.insert_one(e, cam);
         }
-        let parent = node.parent.and_then(|p| node_entities.get(p).copied()).unwrap_or(root_e);
-        // Fresh entities cannot form a cycle.
-        let _ = set_parent(world, e, parent);
         for (i, prim) in node.primitives.iter().enumerate() {
             let material = opts.material.unwrap_or(prim.material);
-            let p = world.spawn((prim.mesh.clone(), material, Name(format!("{name}/{}/{i}", node.name))));
+            let p = world.spawn((prim.mesh.clone(), material, Name(format!("{name}/{}/{i}", node.name)), Parent(e)));
             if let Some(s) = opts.shading {
                 let _ = world.insert_one(p, Shading(s));
             }
-            let _ = set_parent(world, p, e);
         }
         node_entities.push(e);
     }

@@ -245,9 +245,11 @@ fn every_khronos_sample_copied_loads() {
 fn emissive_strength_scales_the_emissive_factor() {
     let text = std::fs::read_to_string(model("khronos/Triangle.gltf")).unwrap();
     let with = |material: &str, required: &str| {
-        let t = text
-            .replacen("\"indices\" : 0", "\"indices\" : 0, \"material\" : 0", 1)
-            .replacen("\"scene\" : 0,", &format!("\"scene\" : 0, \"materials\" : [{material}], {required}"), 1);
+        let t = text.replacen("\"indices\" : 0", "\"indices\" : 0, \"material\" : 0", 1).replacen(
+            "\"scene\" : 0,",
+            &format!("\"scene\" : 0, \"materials\" : [{material}], {required}"),
+            1,
+        );
         scene::load_gltf_slice(t.as_bytes(), &model("khronos/emissive.gltf")).unwrap_or_else(|e| panic!("{e}"))
     };
     let emissive = |a: &GltfAsset| a.nodes[0].primitives[0].material.emissive();
@@ -258,4 +260,32 @@ fn emissive_strength_scales_the_emissive_factor() {
         r#""extensionsUsed": ["KHR_materials_emissive_strength"], "extensionsRequired": ["KHR_materials_emissive_strength"],"#,
     );
     assert_eq!(emissive(&strong), Vec3::new(2.0, 1.0, 0.5));
+}
+
+/// A valid file whose node tree is a chain 100 000 deep, the mesh at the end: loading,
+/// spawning and gathering are linear in the file (this once took two minutes, quadratic in the
+/// depth). The bound is a guard against that blow-up, far above the linear time.
+#[test]
+fn a_node_chain_100_000_deep_loads_and_gathers_in_linear_time() {
+    let text = std::fs::read_to_string(model("khronos/Triangle.gltf")).unwrap();
+    let n = 100_000;
+    let mut nodes: Vec<String> =
+        (1..n).map(|i| format!("{{\"children\":[{i}],\"translation\":[0,0,0.00001]}}")).collect();
+    nodes.push("{\"mesh\":0}".into());
+    // The top-level `nodes` (the scene's own list is indented deeper): `[ { "mesh" : 0 } ]`.
+    let start = text.find("\n  \"nodes\" : [").unwrap() + 1;
+    let end = start + text[start..].find(']').unwrap() + 1;
+    let t = format!("{}\"nodes\" : [{}]{}", &text[..start], nodes.join(","), &text[end..]);
+    let t0 = std::time::Instant::now();
+    let asset = scene::load_gltf_slice(t.as_bytes(), &model("khronos/chain.gltf")).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!((asset.nodes.len(), asset.triangle_count()), (n, 1));
+    let mut s = Scene::new();
+    scene::spawn_asset(&mut s.world, &asset, Default::default(), "chain", Default::default());
+    s.set_size(16, 16);
+    let (frame, report) = s.frame_report();
+    assert_eq!(report.draws, 1);
+    // 99 999 translations of 10⁻⁵ along z.
+    let z = frame.draws[0].transform.w_axis.z;
+    assert!((z - 0.99999).abs() < 1e-3, "{z}");
+    assert!(t0.elapsed().as_secs() < 30, "took {:?}", t0.elapsed());
 }
