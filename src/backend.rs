@@ -82,6 +82,9 @@ impl Backend for render_wgpu::Renderer {
     fn render(&mut self, frame: &Frame) -> Result<Rendered, Error> {
         Ok(render_wgpu::Renderer::render(self, frame)?)
     }
+    fn render_into(&mut self, frame: &Frame, image: &mut Rendered) -> Result<(), Error> {
+        Ok(render_wgpu::Renderer::render_into(self, frame, image)?)
+    }
 }
 
 /// Which backend to use.

@@ -183,7 +183,8 @@ fn info_reports_triangles_lights_and_culling() {
     let o = kappa(&["info", "assets/scenes/showcase.toml"]);
     assert!(o.status.success(), "{}", text(&o.stderr));
     let s = text(&o.stdout);
-    assert!(s.contains("triangles: 10508"), "{s}");
+    // The floor (2·16² = 512), three spheres (2·48·23 = 2208 each), the torus (2·64·24 = 3072), the cube (12).
+    assert!(s.contains("triangles: 10220"), "{s}");
     assert!(s.contains("lights: 5 (1 point, 2 spot, 1 directional, 1 ambient)"), "{s}");
     assert!(s.contains("culled draws: 0") && s.contains("dropped lights: 0"), "{s}");
     let o = kappa(&["info", "assets/models/primitives.gltf"]);

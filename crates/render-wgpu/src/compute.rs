@@ -156,7 +156,10 @@ impl Renderer {
         encoder.copy_buffer_to_buffer(&output, 0, &readback, 0, result_bytes);
         self.gpu.take_errors()?;
         self.gpu.queue.submit([encoder.finish()]);
-        let bytes = read_rows(&self.gpu, &readback, result_bytes as usize, result_bytes as usize, 1)?;
+        let mut bytes = Vec::new();
+        read_rows(&self.gpu, &readback, result_bytes as usize, result_bytes as usize, 1, |r| {
+            bytes.extend_from_slice(r)
+        })?;
         let v = |c: [f32; 4]| Vec3::new(c[0], c[1], c[2]);
         Ok(bytemuck::pod_collect_to_vec::<u8, TermsRaw>(&bytes)
             .into_iter()

@@ -106,6 +106,14 @@ impl Renderer {
     /// Renders `frame` headless and reads back the linear colour and the depth; the 8-bit image
     /// is encoded on the CPU with `material::Encoding`, as raster-cpu does.
     pub fn render(&mut self, frame: &Frame) -> Result<Rendered, GpuError> {
+        let mut out = Rendered::default();
+        self.render_into(frame, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`Renderer::render`] into `out`, reusing its buffers (a frame loop's way to render
+    /// without allocating new images).
+    pub fn render_into(&mut self, frame: &Frame, out: &mut Rendered) -> Result<(), GpuError> {
         self.gpu.check_lost()?;
         self.check_frame(frame)?;
         let (width, height) = (frame.output.width, frame.output.height);
@@ -122,9 +130,13 @@ impl Renderer {
         self.encode(&mut encoder, &calls, &target.color_view, &target.depth.view, background);
         target.copy(&mut encoder);
         self.gpu.queue.submit([encoder.finish()]);
-        let (linear, depth) = target.read(&self.gpu)?;
+        target.read_into(&self.gpu, &mut out.linear, &mut out.depth)?;
         self.meshes.prune();
-        Ok(Rendered::from_linear(width, height, linear, depth, frame.output.encoding))
+        (out.width, out.height) = (width, height);
+        out.rgba8.clear();
+        out.rgba8.resize(out.linear.len() * 4, 0);
+        material::Encoder::new(frame.output.encoding).row(&out.linear, &mut out.rgba8);
+        Ok(())
     }
 
     /// Renders `frame` into `view` (for example a window surface's texture) of `format`,

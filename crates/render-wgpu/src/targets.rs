@@ -129,26 +129,35 @@ impl Offscreen {
         }
     }
 
-    /// Maps the read-back buffers (after the copies were submitted) and returns the linear
-    /// colour and the depth, row-major without the row padding.
-    pub fn read(&self, gpu: &Gpu) -> Result<(Vec<[f32; 3]>, Vec<f32>), GpuError> {
+    /// Maps the read-back buffers (after the copies were submitted) and writes the linear
+    /// colour and the depth, row-major without the row padding, into `linear` and `depth`
+    /// (cleared first; their allocations are reused).
+    pub fn read_into(&self, gpu: &Gpu, linear: &mut Vec<[f32; 3]>, depth: &mut Vec<f32>) -> Result<(), GpuError> {
         let (width, height) = (self.size.0 as usize, self.size.1 as usize);
-        let color = read_rows(gpu, &self.color_buffer, self.color_row as usize, width * COLOR_BYTES as usize, height)?;
-        let depth = read_rows(gpu, &self.depth_buffer, self.depth_row as usize, width * DEPTH_BYTES as usize, height)?;
-        let linear = bytemuck::cast_slice::<u8, f32>(&color).chunks_exact(4).map(|c| [c[0], c[1], c[2]]).collect();
-        let depth = bytemuck::cast_slice::<u8, f32>(&depth).to_vec();
-        Ok((linear, depth))
+        let f32_at = |b: &[u8]| f32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+        linear.clear();
+        linear.reserve(width * height);
+        read_rows(gpu, &self.color_buffer, self.color_row as usize, width * COLOR_BYTES as usize, height, |row| {
+            linear.extend(row.chunks_exact(16).map(|c| [f32_at(&c[0..4]), f32_at(&c[4..8]), f32_at(&c[8..12])]));
+        })?;
+        depth.clear();
+        depth.reserve(width * height);
+        read_rows(gpu, &self.depth_buffer, self.depth_row as usize, width * DEPTH_BYTES as usize, height, |row| {
+            depth.extend(row.chunks_exact(4).map(f32_at));
+        })
     }
 }
 
-/// Maps `buffer`, waits, and copies out `height` rows of `row_bytes` from rows `stride` apart.
+/// Maps `buffer`, waits, and hands `row` each of `height` rows of `row_bytes`, the rows
+/// `stride` apart in the buffer.
 pub(crate) fn read_rows(
     gpu: &Gpu,
     buffer: &wgpu::Buffer,
     stride: usize,
     row_bytes: usize,
     height: usize,
-) -> Result<Vec<u8>, GpuError> {
+    mut row: impl FnMut(&[u8]),
+) -> Result<(), GpuError> {
     let (tx, rx) = std::sync::mpsc::channel();
     buffer.map_async(wgpu::MapMode::Read, .., move |r| {
         let _ = tx.send(r);
@@ -160,14 +169,12 @@ pub(crate) fn read_rows(
         Ok(Err(e)) => return Err(GpuError::Wgpu(format!("mapping the read-back buffer: {e}"))),
         Err(_) => return Err(GpuError::Wgpu("the read-back buffer was not mapped after waiting".into())),
     }
-    let out = {
+    {
         let view = buffer.get_mapped_range(..).map_err(|e| GpuError::Wgpu(format!("read-back range: {e}")))?;
-        let mut out = Vec::with_capacity(row_bytes * height);
-        for row in view.chunks(stride).take(height) {
-            out.extend_from_slice(row.get(..row_bytes).unwrap_or(row));
+        for r in view.chunks(stride).take(height) {
+            row(r.get(..row_bytes).unwrap_or(r));
         }
-        out
-    };
+    }
     buffer.unmap();
-    Ok(out)
+    Ok(())
 }

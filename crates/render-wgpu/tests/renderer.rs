@@ -305,3 +305,21 @@ fn the_light_buffer_respects_the_storage_binding_limit() {
     }
     gpu.render(&ok).expect("still usable");
 }
+
+#[test]
+fn render_into_reuses_the_image_and_draws_what_render_draws() {
+    let Some(mut gpu) = common::gpu("render_into") else { return };
+    let mesh = Arc::new(sphere(1.0, 16, 8));
+    let f = frame(40, 30, ring_of_lights(3), &mesh, ShadingMode::Phong);
+    let fresh = gpu.render(&f).expect("render");
+    let mut image = Rendered::default();
+    gpu.render_into(&f, &mut image).expect("render_into");
+    assert_eq!(image, fresh);
+    let buffers = |r: &Rendered| (r.rgba8.as_ptr(), r.linear.as_ptr(), r.depth.as_ptr());
+    let before = buffers(&image);
+    let mut other = frame(40, 30, ring_of_lights(5), &mesh, ShadingMode::Flat);
+    other.output.background = Vec3::ONE;
+    gpu.render_into(&other, &mut image).expect("render_into");
+    assert_eq!(buffers(&image), before, "the same size reuses the same buffers");
+    assert_eq!(image, gpu.render(&other).expect("render"));
+}

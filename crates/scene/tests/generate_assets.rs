@@ -4,72 +4,36 @@
 mod common;
 
 use common::writer::{self, Buffer, Doc, Indices, Node, Prim};
-use std::f32::consts::PI;
+use material::shapes;
 use std::path::{Path, PathBuf};
 
 fn models_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/models")
 }
 
-fn sphere(rings: usize, segments: usize) -> Prim {
-    let (mut positions, mut normals, mut idx) = (Vec::new(), Vec::new(), Vec::new());
-    for r in 0..=rings {
-        let theta = r as f32 / rings as f32 * PI;
-        for s in 0..=segments {
-            let phi = s as f32 / segments as f32 * 2.0 * PI;
-            let n = [theta.sin() * phi.cos(), theta.cos(), -theta.sin() * phi.sin()];
-            positions.push(n);
-            normals.push(n);
-        }
-    }
-    let w = segments as u16 + 1;
-    for r in 0..rings as u16 {
-        for s in 0..segments as u16 {
-            let (a, b) = (r * w + s, (r + 1) * w + s);
-            idx.extend_from_slice(&[a, b, a + 1, a + 1, b, b + 1]);
-        }
-    }
-    Prim { positions, normals: Some(normals), indices: Some(Indices::U16(idx)), mode: 4, ..Prim::default() }
+/// A mesh of `material::shapes` (the shapes every crate uses) as a glTF primitive, with u16
+/// indices when `wide` is false and u32 ones when it is.
+fn prim(mesh: material::Mesh, wide: bool) -> Prim {
+    let positions = mesh.positions.iter().map(|p| p.to_array()).collect();
+    let normals = Some(mesh.normals.iter().map(|n| n.to_array()).collect());
+    let indices = if wide {
+        Indices::U32(mesh.indices)
+    } else {
+        Indices::U16(mesh.indices.iter().map(|&i| u16::try_from(i).expect("fewer than 65 536 vertices")).collect())
+    };
+    Prim { positions, normals, indices: Some(indices), mode: 4, ..Prim::default() }
 }
 
-fn plane(n: usize) -> Prim {
-    let (mut positions, mut idx) = (Vec::new(), Vec::new());
-    for z in 0..=n {
-        for x in 0..=n {
-            positions.push([x as f32 / n as f32 - 0.5, 0.0, z as f32 / n as f32 - 0.5]);
-        }
-    }
-    let w = n as u16 + 1;
-    for z in 0..n as u16 {
-        for x in 0..n as u16 {
-            let (a, b) = (z * w + x, (z + 1) * w + x);
-            idx.extend_from_slice(&[a, b, a + 1, a + 1, b, b + 1]);
-        }
-    }
-    let normals = Some(vec![[0.0, 1.0, 0.0]; positions.len()]);
-    Prim { positions, normals, indices: Some(Indices::U16(idx)), mode: 4, ..Prim::default() }
+fn sphere(rings: u32, segments: u32) -> Prim {
+    prim(shapes::uv_sphere(1.0, segments, rings), false)
 }
 
-fn torus(major: f32, minor: f32, seg: usize, sides: usize) -> Prim {
-    let (mut positions, mut normals, mut idx) = (Vec::new(), Vec::new(), Vec::new());
-    for i in 0..=seg {
-        let u = i as f32 / seg as f32 * 2.0 * PI;
-        for j in 0..=sides {
-            let v = j as f32 / sides as f32 * 2.0 * PI;
-            let n = [v.cos() * u.cos(), v.sin(), -v.cos() * u.sin()];
-            let c = [major * u.cos(), 0.0, -major * u.sin()];
-            positions.push([c[0] + minor * n[0], c[1] + minor * n[1], c[2] + minor * n[2]]);
-            normals.push(n);
-        }
-    }
-    let w = sides as u32 + 1;
-    for i in 0..seg as u32 {
-        for j in 0..sides as u32 {
-            let (a, b) = (i * w + j, (i + 1) * w + j);
-            idx.extend_from_slice(&[a, a + 1, b, b, a + 1, b + 1]);
-        }
-    }
-    Prim { positions, normals: Some(normals), indices: Some(Indices::U32(idx)), mode: 4, ..Prim::default() }
+fn plane(n: u32) -> Prim {
+    prim(shapes::plane(1.0, n), false)
+}
+
+fn torus(major: f32, minor: f32, seg: u32, sides: u32) -> Prim {
+    prim(shapes::torus(major, minor, seg, sides), true)
 }
 
 /// A unit cube with 24 vertices (4 per face), no normals (the loader computes them), and a
