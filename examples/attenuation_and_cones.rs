@@ -45,14 +45,4 @@ fn picture(backend: &mut dyn Backend) -> Result<Rendered, Error> {
     Ok(compose(&out, 4))
 }
 
-fn main() -> std::process::ExitCode {
-    common::run("attenuation_and_cones", picture)
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn picture_matches_its_golden() {
-        super::common::golden("attenuation_and_cones", super::picture);
-    }
-}
+common::lecture_example!("attenuation_and_cones", picture);

@@ -49,14 +49,4 @@ fn picture(backend: &mut dyn Backend) -> Result<Rendered, Error> {
     Ok(compose(&panels, 4))
 }
 
-fn main() -> std::process::ExitCode {
-    common::run("light_types", picture)
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn picture_matches_its_golden() {
-        super::common::golden("light_types", super::picture);
-    }
-}
+common::lecture_example!("light_types", picture);

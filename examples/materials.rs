@@ -24,14 +24,4 @@ fn picture(backend: &mut dyn Backend) -> Result<Rendered, Error> {
     Ok(compose(&panels, 6))
 }
 
-fn main() -> std::process::ExitCode {
-    common::run("materials", picture)
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn picture_matches_its_golden() {
-        super::common::golden("materials", super::picture);
-    }
-}
+common::lecture_example!("materials", picture);

@@ -32,14 +32,4 @@ fn picture(backend: &mut dyn Backend) -> Result<Rendered, Error> {
     Ok(compose(&panels, 4))
 }
 
-fn main() -> std::process::ExitCode {
-    common::run("phong_terms", picture)
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn picture_matches_its_golden() {
-        super::common::golden("phong_terms", super::picture);
-    }
-}
+common::lecture_example!("phong_terms", picture);

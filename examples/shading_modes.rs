@@ -49,18 +49,11 @@ fn picture(backend: &mut dyn Backend) -> Result<Rendered, Error> {
     Ok(compose(&panels, 5))
 }
 
-fn main() -> std::process::ExitCode {
-    common::run("shading_modes", picture)
-}
+common::lecture_example!("shading_modes", picture);
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn picture_matches_its_golden() {
-        common::golden("shading_modes", picture);
-    }
 
     /// The lesson itself: on the coarse mesh Gouraud misses the highlight that Phong keeps;
     /// on the fine mesh the two agree closely.

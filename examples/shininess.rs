@@ -36,14 +36,4 @@ fn picture(backend: &mut dyn Backend) -> Result<Rendered, Error> {
     Ok(compose(&panels, 4))
 }
 
-fn main() -> std::process::ExitCode {
-    common::run("shininess", picture)
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn picture_matches_its_golden() {
-        super::common::golden("shininess", super::picture);
-    }
-}
+common::lecture_example!("shininess", picture);

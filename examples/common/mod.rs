@@ -104,8 +104,26 @@ pub fn material(ambient: Vec3, diffuse: Vec3, specular: Vec3, shininess: f32) ->
     Material::new(ambient, diffuse, specular, Vec3::ZERO, shininess).unwrap_or_default()
 }
 
-/// The test every example has: its picture, drawn on the CPU, matches its golden image in
-/// `tests/golden/examples/`.
+/// The `main` of a lecture example (see [`run`]) and its test: its picture, drawn on the CPU,
+/// matches its golden image in `tests/golden/examples/`.
+macro_rules! lecture_example {
+    ($name:literal, $picture:ident) => {
+        fn main() -> std::process::ExitCode {
+            common::run($name, $picture)
+        }
+
+        #[cfg(test)]
+        mod golden_test {
+            #[test]
+            fn picture_matches_its_golden() {
+                super::common::golden($name, super::$picture);
+            }
+        }
+    };
+}
+pub(crate) use lecture_example;
+
+/// The golden test of [`lecture_example`].
 #[cfg(test)]
 pub fn golden(name: &str, picture: fn(&mut dyn Backend) -> Result<Rendered, Error>) {
     let mut backend = select_backend(BackendChoice::Cpu).unwrap().backend;
