@@ -15,8 +15,32 @@ fn v3(lo: f32, hi: f32) -> impl Strategy<Value = Vec3> {
     (lo..hi, lo..hi, lo..hi).prop_map(|(x, y, z)| Vec3::new(x, y, z))
 }
 
+/// Exact axes and diagonals: with them N·L is exactly 0 (grazing) or ±1 far more often than at
+/// random.
+fn axis() -> impl Strategy<Value = Vec3> {
+    prop::sample::select(vec![
+        Vec3::X,
+        Vec3::NEG_X,
+        Vec3::Y,
+        Vec3::NEG_Y,
+        Vec3::Z,
+        Vec3::NEG_Z,
+        Vec3::new(1.0, 1.0, 0.0).normalize(),
+        Vec3::new(0.0, -1.0, 1.0).normalize(),
+    ])
+}
+
+/// Light directions: unit, exact axes, unnormalised (10⁻³ to 10³ long), denormal and zero
+/// (which lights nothing).
 fn direction() -> impl Strategy<Value = Vec3> {
-    v3(-1.0, 1.0).prop_filter("not too short", |v| v.length() > 0.05).prop_map(|v| v.normalize())
+    let unit = || v3(-1.0, 1.0).prop_filter("not too short", |v| v.length() > 0.05).prop_map(|v| v.normalize());
+    prop_oneof![
+        6 => unit(),
+        2 => axis(),
+        1 => (unit(), -3.0f32..3.0).prop_map(|(v, e)| v * 10f32.powf(e)),
+        1 => unit().prop_map(|v| v * 1e-40),
+        1 => Just(Vec3::ZERO),
+    ]
 }
 
 fn attenuation() -> impl Strategy<Value = Attenuation> {
@@ -31,32 +55,47 @@ fn attenuation() -> impl Strategy<Value = Attenuation> {
     ]
 }
 
+/// Cone angles, with the edges of their domain (0° and exactly 90°) mixed in.
+fn angle() -> impl Strategy<Value = f32> {
+    prop_oneof![6 => 0.0f32..=90.0, 1 => Just(90.0f32), 1 => Just(0.0f32)]
+}
+
 fn cone() -> impl Strategy<Value = Cone> {
     prop_oneof![
-        (0.0f32..=90.0, 0.0f32..64.0).prop_map(|(cutoff_deg, exponent)| Cone::Classic { cutoff_deg, exponent }),
-        (0.0f32..=90.0, 0.0f32..=90.0).prop_map(|(a, b)| Cone::Smooth { inner_deg: a.min(b), outer_deg: a.max(b) }),
+        (angle(), prop_oneof![3 => 0.0f32..64.0, 1 => Just(0.0f32), 1 => Just(1e4f32)])
+            .prop_map(|(cutoff_deg, exponent)| Cone::Classic { cutoff_deg, exponent }),
+        (angle(), angle()).prop_map(|(a, b)| Cone::Smooth { inner_deg: a.min(b), outer_deg: a.max(b) }),
     ]
+}
+
+/// Light positions: random, and the origin (where some points are too: d = 0).
+fn position() -> impl Strategy<Value = Vec3> {
+    prop_oneof![8 => v3(-5.0, 5.0), 1 => Just(Vec3::ZERO)]
 }
 
 fn light() -> impl Strategy<Value = Light> {
     let kind = prop_oneof![
-        (v3(-5.0, 5.0), attenuation()).prop_map(|(position, attenuation)| LightKind::Point { position, attenuation }),
-        (v3(-5.0, 5.0), direction(), attenuation(), cone()).prop_map(|(position, direction, attenuation, cone)| {
+        (position(), attenuation()).prop_map(|(position, attenuation)| LightKind::Point { position, attenuation }),
+        (position(), direction(), attenuation(), cone()).prop_map(|(position, direction, attenuation, cone)| {
             LightKind::Spot { position, direction, attenuation, cone }
         }),
         direction().prop_map(|direction| LightKind::Directional { direction }),
         Just(LightKind::Ambient),
     ];
-    (kind, v3(0.0, 2.0), v3(0.0, 2.0), v3(0.0, 2.0)).prop_map(|(kind, ambient, diffuse, specular)| Light {
-        kind,
-        ambient,
-        diffuse,
-        specular,
-    })
+    (kind, v3(0.0, 2.0), v3(0.0, 2.0), v3(0.0, 2.0))
+        .prop_map(|(kind, ambient, diffuse, specular)| Light { kind, ambient, diffuse, specular })
+        // The special directions above stay inside what `Light::validate` accepts.
+        .prop_filter("a valid light", |l| l.validate().is_ok())
 }
 
+/// σ from 0 and 10⁻³ up to 10⁶, with 10⁶ itself and its neighbourhood mixed in.
 fn shininess() -> impl Strategy<Value = f32> {
-    prop_oneof![Just(0.0f32), (-3.0f32..6.0).prop_map(|e| 10f32.powf(e))]
+    prop_oneof![
+        1 => Just(0.0f32),
+        6 => (-3.0f32..6.0).prop_map(|e| 10f32.powf(e)),
+        1 => Just(1e6f32),
+        1 => (5.9f32..6.0).prop_map(|e| 10f32.powf(e)),
+    ]
 }
 
 fn surface() -> impl Strategy<Value = Surface> {
@@ -77,9 +116,23 @@ fn options() -> impl Strategy<Value = LightingOptions> {
     })
 }
 
+/// Normals as meshes deliver them: unnormalised, exact axes, huge (10³⁰), tiny and denormal,
+/// zero, infinite and NaN.
+fn normal() -> impl Strategy<Value = Vec3> {
+    prop_oneof![
+        12 => v3(-1.0, 1.0),
+        3 => axis(),
+        1 => v3(-1.0, 1.0).prop_map(|v| v * 1e30),
+        1 => v3(-1.0, 1.0).prop_map(|v| v * 1e-30),
+        1 => v3(-1.0, 1.0).prop_map(|v| v * 1e-40),
+        1 => Just(Vec3::ZERO),
+        1 => Just(Vec3::new(f32::INFINITY, 0.0, 1.0)),
+        1 => Just(Vec3::new(f32::NAN, 1.0, 0.0)),
+    ]
+}
+
 fn point() -> impl Strategy<Value = Point> {
-    let normal = prop_oneof![9 => v3(-1.0, 1.0), 1 => Just(Vec3::ZERO)];
-    (v3(-5.0, 5.0), normal, any::<bool>()).prop_map(|(position, normal, back)| Point { position, normal, back })
+    (position(), normal(), any::<bool>()).prop_map(|(position, normal, back)| Point { position, normal, back })
 }
 
 /// The attenuation of `light` at `p` per its documented formula (1 where none applies).

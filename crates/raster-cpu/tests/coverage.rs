@@ -62,8 +62,65 @@ fn grid_mesh(f: &Frame, nx: usize, ny: usize, jitter: &[(f64, f64)], depth: &[f6
     m
 }
 
+/// A tensor grid over the columns `xs` and rows `ys` (pixels, ascending, spanning the screen),
+/// vertices shared, each at depth 0.5; cells split along alternating diagonals.
+fn tensor_mesh(f: &Frame, xs: &[f64], ys: &[f64]) -> Mesh {
+    let mut m = Mesh::default();
+    for &y in ys {
+        for &x in xs {
+            m.positions.push(world_at(f, x, y, 0.5));
+            m.normals.push(Vec3::Z);
+        }
+    }
+    let nx = xs.len();
+    let v = |i: usize, j: usize| (j * nx + i) as u32;
+    for j in 0..ys.len() - 1 {
+        for i in 0..nx - 1 {
+            let (a, b, c, d) = (v(i, j), v(i + 1, j), v(i + 1, j + 1), v(i, j + 1));
+            if (i + j) % 2 == 0 {
+                m.indices.extend([a, d, c, a, c, b]);
+            } else {
+                m.indices.extend([a, d, b, b, d, c]);
+            }
+        }
+    }
+    m
+}
+
+/// Sorted, deduplicated grid lines over `0..size`: the picked interior lines, each perhaps with
+/// a sliver twin a hair away, and outer lines far beyond the screen (up to 10⁶ pixels: past the
+/// guard band, so clipped).
+fn lines(size: f64, picks: &[(f64, bool)], far: (f64, f64)) -> Vec<f64> {
+    let mut v = vec![-far.0, size + far.1];
+    for &(t, sliver) in picks {
+        let x = t * size;
+        v.push(x);
+        if sliver {
+            v.push(x + 1e-3);
+        }
+    }
+    v.sort_by(f64::total_cmp);
+    v.dedup();
+    v
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// Slivers (columns and rows 10⁻³ pixel wide) and huge coordinates (the outer vertices up
+    /// to 10⁶ pixels off screen, clipped against the guard band) leave no pixel uncovered and
+    /// none covered twice.
+    #[test]
+    fn sliver_and_huge_grids_are_watertight(
+        xs in prop::collection::vec((0.0f64..1.0, prop::bool::weighted(0.3)), 1..9),
+        ys in prop::collection::vec((0.0f64..1.0, prop::bool::weighted(0.3)), 1..7),
+        far in prop::sample::select(vec![(2.0, 3.0), (1e3, 7.5), (9e3, 2e4), (1e6, 3e5)]),
+    ) {
+        let f = empty_frame(W, H);
+        let mesh = tensor_mesh(&f, &lines(W as f64, &xs, far), &lines(H as f64, &ys, (far.1, far.0)));
+        let c = coverage(&frame_with(mesh, true)).unwrap();
+        prop_assert!(c.iter().all(|&n| n == 1), "{} pixels not covered exactly once", c.iter().filter(|&&n| n != 1).count());
+    }
 
     /// Every pixel of a closed tessellation of the screen is covered exactly once, whatever the
     /// jitter (including vertices on pixel centres and on the sub-pixel grid) and depths.
@@ -74,22 +131,29 @@ proptest! {
         nx in 3usize..14,
         ny in 2usize..11,
     ) {
-        // Jitter in steps of 1/32 px; half of the vertices land exactly on pixel centres.
-        let jitter: Vec<(f64, f64)> = jitter
-            .iter()
-            .map(|&(x, y, centre)| if centre { (x as f64 / 32.0, y as f64 / 32.0) } else { (x as f64 / 32.0 + 0.013, y as f64 / 32.0 - 0.007) })
-            .collect();
-        let f = empty_frame(W, H);
-        let mesh = grid_mesh(&f, nx, ny, &jitter, &depth);
-        let c = coverage(&frame_with(mesh.clone(), true)).unwrap();
-        prop_assert!(c.iter().all(|&n| n == 1), "counts {:?}", c.iter().filter(|&&n| n != 1).count());
-        // Reversed winding: every triangle is a back face and culling removes them all.
-        let mut back = mesh;
-        for t in back.indices.chunks_exact_mut(3) {
-            t.swap(1, 2);
-        }
-        prop_assert!(coverage(&frame_with(back, true)).unwrap().iter().all(|&n| n == 0));
+        check_jittered(&jitter, &depth, nx, ny)?;
     }
+}
+
+fn check_jittered(jitter: &[(i32, i32, bool)], depth: &[f64], nx: usize, ny: usize) -> Result<(), TestCaseError> {
+    // Jitter in steps of 1/32 px; half of the vertices land exactly on pixel centres.
+    let jitter: Vec<(f64, f64)> = jitter
+        .iter()
+        .map(|&(x, y, centre)| {
+            if centre { (x as f64 / 32.0, y as f64 / 32.0) } else { (x as f64 / 32.0 + 0.013, y as f64 / 32.0 - 0.007) }
+        })
+        .collect();
+    let f = empty_frame(W, H);
+    let mesh = grid_mesh(&f, nx, ny, &jitter, depth);
+    let c = coverage(&frame_with(mesh.clone(), true)).unwrap();
+    prop_assert!(c.iter().all(|&n| n == 1), "counts {:?}", c.iter().filter(|&&n| n != 1).count());
+    // Reversed winding: every triangle is a back face and culling removes them all.
+    let mut back = mesh;
+    for t in back.indices.chunks_exact_mut(3) {
+        t.swap(1, 2);
+    }
+    prop_assert!(coverage(&frame_with(back, true)).unwrap().iter().all(|&n| n == 0));
+    Ok(())
 }
 
 /// A closed sphere covers every pixel of its silhouette exactly once with its front faces and
