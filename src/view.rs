@@ -152,6 +152,9 @@ pub fn view(
     eprintln!("kappa view: press h for the keys");
     let summary = kappa::window::run(&mut scene, options, |scene, input| state.update(scene, input))?;
     eprintln!("kappa view: {} frames on {}", summary.frames, summary.backend);
+    if summary.read_back {
+        eprintln!("kappa view: the screenshot was read back from the window");
+    }
     if let Some(path) = screenshot {
         println!("screenshot: {}", path.display());
     }

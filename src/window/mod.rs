@@ -26,8 +26,9 @@
 //! ```
 //!
 //! Escape and closing the window end the loop. [`WindowOptions::frames`] ends it after that
-//! many frames and [`WindowOptions::screenshot`] then writes the last one as PNG (for tests
-//! under Xvfb). The title shows the backend and the frame time.
+//! many frames and [`WindowOptions::screenshot`] then writes the last one as PNG, read back
+//! from the window where the window system allows it (X11, as under Xvfb in the tests;
+//! [`Summary::read_back`] says whether it did). The title shows the backend and the frame time.
 
 mod keys;
 mod present;
@@ -80,6 +81,9 @@ pub struct Summary {
     pub frames: u64,
     /// The backend of the last frame (`cpu` or `wgpu`).
     pub backend: &'static str,
+    /// True when the screenshot was read back from the window itself (rather than being the
+    /// image handed to it, or on the GPU, the same frame drawn again off screen).
+    pub read_back: bool,
 }
 
 /// Runs the game loop in a window until `update` returns [`Control::Exit`], Escape is pressed,
@@ -101,6 +105,7 @@ where
         start: Instant::now(),
         presented: 0,
         title_at: 0.0,
+        read_back: false,
         error: None,
     };
     event_loop.run_app(&mut app).map_err(|e| Error::Window(e.to_string()))?;
@@ -108,7 +113,7 @@ where
         return Err(e);
     }
     let backend = app.open.as_ref().map_or("none", |o| o.presenter.name());
-    Ok(Summary { frames: app.presented, backend })
+    Ok(Summary { frames: app.presented, backend, read_back: app.read_back })
 }
 
 struct Open {
@@ -194,6 +199,7 @@ struct App<'s, F> {
     presented: u64,
     /// When the title was last updated (seconds since the start).
     title_at: f32,
+    read_back: bool,
     error: Option<Error>,
 }
 
@@ -238,7 +244,9 @@ impl<F: FnMut(&mut Scene, &Input) -> Control> App<'_, F> {
         }
         let done = self.options.frames.is_some_and(|n| self.presented >= n);
         if done && let Some(path) = &self.options.screenshot {
-            crate::save_png(&open.presenter.screenshot(&frame)?, path)?;
+            let (shot, read_back) = open.presenter.screenshot(&frame)?;
+            self.read_back = read_back;
+            crate::save_png(&shot, path)?;
         }
         match control {
             Control::Exit => event_loop.exit(),
@@ -296,12 +304,13 @@ where
         events: Events::default(),
         start: Instant::now(),
         presented: 0,
+        read_back: false,
         error: None,
     };
     event_loop()?.run_app(&mut app).map_err(|e| Error::Window(e.to_string()))?;
     match app.error {
         Some(e) => Err(e),
-        None => Ok(Summary { frames: app.presented, backend: "image" }),
+        None => Ok(Summary { frames: app.presented, backend: "image", read_back: app.read_back }),
     }
 }
 
@@ -313,6 +322,7 @@ struct Show<F> {
     events: Events,
     start: Instant,
     presented: u64,
+    read_back: bool,
     error: Option<Error>,
 }
 
@@ -330,7 +340,10 @@ impl<F: FnMut(&Input, &mut material::Rendered) -> Control> Show<F> {
         self.events.input.end_frame();
         let done = self.options.frames.is_some_and(|n| self.presented >= n);
         if done && let Some(path) = &self.options.screenshot {
-            crate::save_png(&self.image, path)?;
+            // The window's pixels where the window system can read them back.
+            let shot = blit.read_back(self.image.width, self.image.height);
+            self.read_back = shot.is_some();
+            crate::save_png(shot.as_ref().unwrap_or(&self.image), path)?;
         }
         if done || control == Control::Exit {
             event_loop.exit();

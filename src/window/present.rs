@@ -34,6 +34,17 @@ impl Blit {
         buffer.present().map_err(|e| window_error("softbuffer present", e))?;
         Ok(true)
     }
+
+    /// What the window shows, read back from the window system (X11), as a `width`×`height`
+    /// image; `None` where the platform cannot read a window back (Wayland, macOS).
+    pub fn read_back(&mut self, width: u32, height: u32) -> Option<Rendered> {
+        let pixels = self.0.fetch().ok()?;
+        if pixels.len() != (width as usize) * (height as usize) {
+            return None;
+        }
+        let rgba8 = pixels.iter().flat_map(|&p| [(p >> 16) as u8, (p >> 8) as u8, p as u8, 255]).collect();
+        Some(Rendered { width, height, rgba8, ..Rendered::default() })
+    }
 }
 
 /// A backend bound to a window.
@@ -147,16 +158,20 @@ impl Presenter {
         }
     }
 
-    /// The picture of `frame` as the window shows it: on the CPU the very pixels presented last;
-    /// on the GPU the same frame drawn by the same renderer into an image (a surface cannot be
-    /// read back).
+    /// The picture of `frame` as the window shows it: on the CPU the window's pixels read back
+    /// (where the window system allows, else the pixels presented last); on the GPU the same
+    /// frame drawn by the same renderer into an image (a surface cannot be read back).
+    /// The second value is true when the pixels were read back from the window.
     #[cfg_attr(not(feature = "wgpu"), allow(unused_variables))]
-    pub fn screenshot(&mut self, frame: &Frame) -> Result<Rendered, Error> {
+    pub fn screenshot(&mut self, frame: &Frame) -> Result<(Rendered, bool), Error> {
         match self {
             #[cfg(feature = "cpu")]
-            Presenter::Cpu { image, .. } => Ok(image.clone()),
+            Presenter::Cpu { image, blit, .. } => Ok(match blit.read_back(image.width, image.height) {
+                Some(shot) => (shot, true),
+                None => (image.clone(), false),
+            }),
             #[cfg(feature = "wgpu")]
-            Presenter::Gpu { renderer, .. } => Ok(renderer.render(frame)?),
+            Presenter::Gpu { renderer, .. } => Ok((renderer.render(frame)?, false)),
         }
     }
 }
