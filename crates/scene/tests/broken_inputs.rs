@@ -25,6 +25,20 @@ const CASES: &[(&str, ErrorKind, &str, &str)] = &[
     ("uri_missing_file.gltf", ErrorKind::Gltf, "buffers[0]", "cannot read"),
     ("bad_base64.gltf", ErrorKind::Gltf, "buffers[0]", "invalid base64"),
     ("buffer_too_short.gltf", ErrorKind::Gltf, "buffers[0]", "byteLength is 400"),
+    // Found by fuzzing (the gltf crate's validator indexed past the accessors and panicked).
+    (
+        "position_accessor_missing.gltf",
+        ErrorKind::Gltf,
+        "meshes[0].primitives[0].attributes[\"POSITION\"]",
+        "accessor 7 does not exist (the file has 2)",
+    ),
+    // Found by fuzzing (the gltf crate's length arithmetic overflowed and panicked).
+    (
+        "glb_length_short.glb",
+        ErrorKind::Syntax,
+        "GLB header",
+        "the declared length 4 is shorter than the 12-byte header",
+    ),
     ("position_vec2.gltf", ErrorKind::Gltf, "meshes[0].primitives[0].attributes[\"POSITION\"].min", "Invalid value"),
     ("normal_vec2.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "NORMAL (accessor 2): type Vec2"),
     ("stride_too_small.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "POSITION (accessor 0): byteStride 4"),

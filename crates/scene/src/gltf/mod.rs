@@ -126,14 +126,7 @@ pub fn load_gltf(path: &Path) -> Result<GltfAsset, LoadError> {
 /// buffer URIs are looked up.
 pub fn load_gltf_slice(bytes: &[u8], path: &Path) -> Result<GltfAsset, LoadError> {
     let err = |kind, place: &str, reason: String| LoadError::new(path, kind, place, reason);
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| match &e {
-        // The first invalid element's JSON path is the place; the message lists every one.
-        gltf::Error::Validation(list) => {
-            // A path may carry the value (`extensionsRequired[0] = "…"`): the place is the path.
-            let place = list.first().map(|(p, _)| p.to_string()).unwrap_or_default();
-            let place = place.split(" = ").next().unwrap_or_default();
-            err(ErrorKind::Gltf, place, e.to_string())
-        }
+    let syntax = |e: gltf::Error| match &e {
         gltf::Error::Deserialize(json) => {
             let place = format!("line {}, column {}", json.line(), json.column());
             err(ErrorKind::Syntax, &place, format!("not a glTF or GLB file: {e}"))
@@ -148,7 +141,33 @@ pub fn load_gltf_slice(bytes: &[u8], path: &Path) -> Result<GltfAsset, LoadError
             err(ErrorKind::Syntax, &place, format!("not a glTF or GLB file: {e}"))
         }
         _ => err(ErrorKind::Syntax, "", format!("not a glTF or GLB file: {e}")),
+    };
+    // The gltf crate subtracts the 12-byte header from the declared length unchecked (an
+    // overflow, a panic in builds with overflow checks): refused here first.
+    if bytes.len() >= 12 && bytes.starts_with(b"glTF") {
+        let length = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
+        if length < 12 {
+            let reason =
+                format!("not a glTF or GLB file: the declared length {length} is shorter than the 12-byte header");
+            return Err(err(ErrorKind::Syntax, "GLB header", reason));
+        }
+    }
+    let unchecked = gltf::Gltf::from_slice_without_validation(bytes).map_err(syntax)?;
+    // The gltf crate's validator indexes the POSITION accessor without a bounds check (it
+    // panics on an index past the accessors): checked here first.
+    check_position_accessors(unchecked.document.as_json()).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))?;
+    let blob = unchecked.blob;
+    let document = gltf::Document::from_json(unchecked.document.into_json()).map_err(|e| match &e {
+        // The first invalid element's JSON path is the place; the message lists every one.
+        gltf::Error::Validation(list) => {
+            // A path may carry the value (`extensionsRequired[0] = "…"`): the place is the path.
+            let place = list.first().map(|(p, _)| p.to_string()).unwrap_or_default();
+            let place = place.split(" = ").next().unwrap_or_default();
+            err(ErrorKind::Gltf, place, e.to_string())
+        }
+        _ => syntax(e),
     })?;
+    let gltf = gltf::Gltf { document, blob };
     for ext in gltf.document.extensions_required() {
         if !SUPPORTED_EXTENSIONS.contains(&ext) {
             return Err(err(ErrorKind::Gltf, "extensionsRequired", format!("extension `{ext}` is not supported")));
@@ -158,6 +177,25 @@ pub fn load_gltf_slice(bytes: &[u8], path: &Path) -> Result<GltfAsset, LoadError
     let buffers =
         load_buffers(&gltf.document, gltf.blob.as_deref(), dir).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))?;
     build_asset(&gltf.document, &buffers).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))
+}
+
+/// Every primitive's POSITION accessor index names an accessor of the file.
+fn check_position_accessors(root: &gltf::json::Root) -> Result<(), Fail> {
+    use gltf::json::mesh::Semantic;
+    use gltf::json::validation::Checked;
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, prim) in mesh.primitives.iter().enumerate() {
+            if let Some(a) = prim.attributes.get(&Checked::Valid(Semantic::Positions))
+                && a.value() >= root.accessors.len()
+            {
+                return Err((
+                    format!("meshes[{m}].primitives[{p}].attributes[\"POSITION\"]"),
+                    format!("accessor {} does not exist (the file has {})", a.value(), root.accessors.len()),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The extensions a file may require: every other one is refused.
