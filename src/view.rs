@@ -153,7 +153,7 @@ pub fn view(
     let summary = kappa::window::run(&mut scene, options, |scene, input| state.update(scene, input))?;
     eprintln!("kappa view: {} frames on {}", summary.frames, summary.backend);
     if summary.read_back {
-        eprintln!("kappa view: the screenshot was read back from the window");
+        eprintln!("kappa view: the screenshot is the window's own pixels, read back");
     }
     if let Some(path) = screenshot {
         println!("screenshot: {}", path.display());

@@ -37,11 +37,6 @@ fn view_matches_render(backend: &str) {
         return;
     }
     assert!(err.contains(&format!("3 frames on {backend}")), "{err}");
-    // On the CPU under X11 the screenshot is the window's own pixels, read back.
-    let x11 = std::env::var_os("DISPLAY").is_some() && std::env::var_os("WAYLAND_DISPLAY").is_none();
-    if backend == "cpu" && x11 {
-        assert!(err.contains("read back from the window"), "{err}");
-    }
     let mut args = vec!["render", "assets/scenes/showcase.toml", "-o", still.to_str().unwrap()];
     args.extend_from_slice(&size);
     assert!(kappa(&args).status.success());

@@ -26,9 +26,10 @@
 //! ```
 //!
 //! Escape and closing the window end the loop. [`WindowOptions::frames`] ends it after that
-//! many frames and [`WindowOptions::screenshot`] then writes the last one as PNG, read back
-//! from the window where the window system allows it (X11, as under Xvfb in the tests;
-//! [`Summary::read_back`] says whether it did). The title shows the backend and the frame time.
+//! many frames and [`WindowOptions::screenshot`] then writes the last one as PNG: the window's
+//! own pixels where the window system can read them back (X11) and they show the picture
+//! presented ([`Summary::read_back`] says so), else the picture presented. The title shows the
+//! backend and the frame time.
 
 mod keys;
 mod present;
@@ -81,8 +82,9 @@ pub struct Summary {
     pub frames: u64,
     /// The backend of the last frame (`cpu` or `wgpu`).
     pub backend: &'static str,
-    /// True when the screenshot was read back from the window itself (rather than being the
-    /// image handed to it, or on the GPU, the same frame drawn again off screen).
+    /// True when the window's own pixels were read back and showed the picture presented (the
+    /// screenshot is then those pixels); false where they could not be read (not X11, the
+    /// window not shown yet) or on the GPU (the same frame drawn again off screen).
     pub read_back: bool,
 }
 
@@ -341,7 +343,9 @@ impl<F: FnMut(&Input, &mut material::Rendered) -> Control> Show<F> {
         let done = self.options.frames.is_some_and(|n| self.presented >= n);
         if done && let Some(path) = &self.options.screenshot {
             // The window's pixels where the window system can read them back.
-            let shot = blit.read_back(self.image.width, self.image.height);
+            // The read-back counts only when the window shows the picture (it may not be
+            // mapped yet); otherwise the picture handed to it is written.
+            let shot = blit.read_back(self.image.width, self.image.height).filter(|s| s.rgba8 == self.image.rgba8);
             self.read_back = shot.is_some();
             crate::save_png(shot.as_ref().unwrap_or(&self.image), path)?;
         }

@@ -36,7 +36,9 @@ impl Blit {
     }
 
     /// What the window shows, read back from the window system (X11), as a `width`×`height`
-    /// image; `None` where the platform cannot read a window back (Wayland, macOS).
+    /// image; `None` where the platform cannot read a window back (Wayland, macOS). Right after
+    /// the window opens it may not be shown yet, and the pixels read back then are not the
+    /// picture: callers compare.
     pub fn read_back(&mut self, width: u32, height: u32) -> Option<Rendered> {
         let pixels = self.0.fetch().ok()?;
         if pixels.len() != (width as usize) * (height as usize) {
@@ -167,8 +169,10 @@ impl Presenter {
         match self {
             #[cfg(feature = "cpu")]
             Presenter::Cpu { image, blit, .. } => Ok(match blit.read_back(image.width, image.height) {
-                Some(shot) => (shot, true),
-                None => (image.clone(), false),
+                // The window may not be mapped yet (X keeps no pixels of an unmapped window):
+                // the read-back counts only when it shows what was presented.
+                Some(shot) if shot.rgba8 == image.rgba8 => (shot, true),
+                _ => (image.clone(), false),
             }),
             #[cfg(feature = "wgpu")]
             Presenter::Gpu { renderer, .. } => Ok((renderer.render(frame)?, false)),
