@@ -147,6 +147,31 @@ pub(crate) fn is_software(description: &str) -> bool {
     ["llvmpipe", "lavapipe", "swiftshader", "basic render"].iter().any(|s| d.contains(s))
 }
 
+/// The `auto` choice, for any pair of constructors: the GPU result unless it failed or is a
+/// software rasterizer, in which case the CPU one (when the `cpu` feature is on), with the note
+/// saying why. `describe` names what the GPU constructor built (its adapter).
+pub(crate) fn choose_auto<T>(
+    gpu: impl FnOnce() -> Result<T, Error>,
+    describe: impl Fn(&T) -> String,
+    cpu: impl FnOnce() -> Result<T, Error>,
+) -> Result<(T, Option<String>), Error> {
+    match gpu() {
+        Ok(g) if cfg!(feature = "cpu") && is_software(&describe(&g)) => {
+            let note = format!(
+                "the only GPU adapter is a software rasterizer ({}); using the cpu backend instead",
+                describe(&g)
+            );
+            drop(g);
+            Ok((cpu()?, Some(note)))
+        }
+        Ok(g) => Ok((g, None)),
+        Err(e) if cfg!(feature = "cpu") => {
+            Ok((cpu()?, Some(format!("wgpu not used ({e}); falling back to the cpu backend"))))
+        }
+        Err(e) => Err(e),
+    }
+}
+
 /// Creates the backend `choice` asks for: `auto` takes the GPU when the `wgpu` feature is on
 /// and a hardware adapter exists, and otherwise the CPU backend, saying why in
 /// [`Selected::fallback`].
@@ -155,22 +180,10 @@ pub fn select_backend(choice: BackendChoice) -> Result<Selected, Error> {
         BackendChoice::Cpu => cpu(),
         BackendChoice::Wgpu => wgpu(),
         BackendChoice::Auto if !cfg!(feature = "wgpu") => cpu(),
-        BackendChoice::Auto => match wgpu() {
-            Ok(s) if is_software(&s.backend.description()) && cfg!(feature = "cpu") => {
-                let mut c = cpu()?;
-                c.fallback = Some(format!(
-                    "the only GPU adapter is a software rasterizer ({}); using the cpu backend instead",
-                    s.backend.description()
-                ));
-                Ok(c)
-            }
-            Ok(s) => Ok(s),
-            Err(gpu_err) if cfg!(feature = "cpu") => {
-                let mut s = cpu()?;
-                s.fallback = Some(format!("wgpu not used ({gpu_err}); falling back to the cpu backend"));
-                Ok(s)
-            }
-            Err(e) => Err(e),
-        },
+        BackendChoice::Auto => {
+            let (mut s, note) = choose_auto(wgpu, |s| s.backend.description(), cpu)?;
+            s.fallback = note;
+            Ok(s)
+        }
     }
 }

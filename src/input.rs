@@ -107,12 +107,14 @@ impl Input {
     }
 
     /// Records `key` going up.
+    #[cfg_attr(not(feature = "window"), allow(dead_code))] // the window loop's
     pub(crate) fn release(&mut self, key: Key) {
         self.held.retain(|&k| k != key);
     }
 
     /// Sets the time (seconds since the start: `dt` follows, 0 on frame 0) and the size of the
     /// frame about to be drawn.
+    #[cfg_attr(not(feature = "window"), allow(dead_code))] // the window loop's
     pub(crate) fn begin_frame(&mut self, time: f32, size: (u32, u32)) {
         self.dt = if self.frame == 0 { 0.0 } else { (time - self.time).max(0.0) };
         self.time = time;
@@ -120,6 +122,7 @@ impl Input {
     }
 
     /// Ends a frame: keeps the held keys, forgets this frame's presses and motion.
+    #[cfg_attr(not(feature = "window"), allow(dead_code))] // the window loop's
     pub(crate) fn end_frame(&mut self) {
         self.frame += 1;
         self.pressed.clear();

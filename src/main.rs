@@ -89,10 +89,9 @@ fn backend(choice: BackendChoice) -> Result<Box<dyn kappa::Backend>, Error> {
 
 /// Refuses an output path that is one of the files the scene was loaded from.
 fn check_output_path(scene: &Scene, out: &std::path::Path) -> Result<(), Error> {
-    let same = |a: &std::path::Path| match (a.canonicalize(), out.canonicalize()) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
-    };
+    // A file that does not exist yet is no input.
+    let Ok(target) = out.canonicalize() else { return Ok(()) };
+    let same = |a: &std::path::Path| a.canonicalize().is_ok_and(|a| a == target);
     let inputs = std::iter::once(scene.report.file.as_path()).chain(scene.report.gltf.iter().map(|(p, _)| p.as_path()));
     for input in inputs {
         if same(input) {

@@ -66,21 +66,11 @@ impl Presenter {
             BackendChoice::Cpu => Ok((Presenter::cpu(window)?, None)),
             BackendChoice::Wgpu => Ok((Presenter::gpu(window)?, None)),
             BackendChoice::Auto if !cfg!(feature = "wgpu") => Ok((Presenter::cpu(window)?, None)),
-            BackendChoice::Auto => match Presenter::gpu(window) {
-                Ok(p) if cfg!(feature = "cpu") && crate::backend::is_software(&p.description()) => {
-                    let note = format!(
-                        "the only GPU adapter is a software rasterizer ({}); using the cpu backend instead",
-                        p.description()
-                    );
-                    drop(p);
-                    Ok((Presenter::cpu(window)?, Some(note)))
-                }
-                Ok(p) => Ok((p, None)),
-                Err(e) if cfg!(feature = "cpu") => {
-                    Ok((Presenter::cpu(window)?, Some(format!("wgpu not used ({e}); falling back to the cpu backend"))))
-                }
-                Err(e) => Err(e),
-            },
+            BackendChoice::Auto => crate::backend::choose_auto(
+                || Presenter::gpu(window),
+                Presenter::description,
+                || Presenter::cpu(window),
+            ),
         }
     }
 
