@@ -66,7 +66,7 @@ pub use components::{
     ActiveCamera, FramingCamera, GlobalTransform, HierarchyError, LightSource, MeshHandle, Name, Parent, Shading,
     Transform, set_parent,
 };
-pub use error::{ErrorKind, LoadError};
+pub use error::{ErrorKind, LoadError, Location};
 pub use gather::{FrameSettings, build_frame, build_frame_report, gather_frame, gather_frame_report, light_to_world};
 pub use gltf::{GltfAsset, GltfReport, load_gltf, load_gltf_slice};
 pub use propagate::{HierarchyReport, propagate_transforms};

@@ -179,7 +179,8 @@ impl Scene {
                     ErrorKind::Field,
                     place,
                     format!("`{}` is not a .gltf or .glb file", obj.mesh.display()),
-                ));
+                )
+                .at(obj.mesh_at));
             }
             if !cache.contains_key(&obj.mesh) {
                 if !obj.mesh.is_file() {
@@ -188,7 +189,8 @@ impl Scene {
                         ErrorKind::Field,
                         place,
                         format!("cannot read `{}`: no such file", obj.mesh.display()),
-                    ));
+                    )
+                    .at(obj.mesh_at));
                 }
                 let asset = load_gltf(&obj.mesh).map_err(|mut e| {
                     e.reason = format!("{} (the mesh of object[{i}] in {})", e.reason, path.display());

@@ -19,6 +19,34 @@ fn fails(text: &str, field: &str, reason: &str) {
     assert_eq!(e.place, field, "{e}");
     assert!(e.reason.contains(reason), "`{e}` lacks `{reason}`");
     assert!(e.to_string().starts_with(FILE), "{e}");
+    // Every field error also names its line and column.
+    assert!(e.location.is_some(), "{e} has no line and column");
+}
+
+/// `(line, column)` of a field error in `text`.
+fn location_of(text: &str) -> (usize, usize) {
+    let e = parse_scene(text, Path::new(FILE)).expect_err(text);
+    let at = e.location.unwrap_or_else(|| panic!("{e} has no location"));
+    assert!(e.to_string().starts_with(&format!("{FILE}:{}:{}: ", at.line, at.column)), "{e}");
+    (at.line, at.column)
+}
+
+#[test]
+fn field_errors_give_the_line_and_column_of_the_value() {
+    let two_lights = "[[light]]\ntype = \"point\"\nposition = [0, 1, 0]\n\n[[light]]\ntype = \"point\"\n";
+    // A wrong value: at the value, in the second element of an array of tables.
+    assert_eq!(location_of(&format!("{two_lights}position = [0, \"x\", 0]\n")), (7, 12));
+    // An unknown field: at its key.
+    assert_eq!(location_of(&format!("{two_lights}position = [0, 1, 0]\n  glow = 2\n")), (8, 3));
+    // A missing required field: at the table that lacks it.
+    let e = parse_scene(two_lights, Path::new(FILE)).unwrap_err();
+    assert_eq!((e.place.as_str(), e.location.map(|l| (l.line, l.column))), ("light[1].position", Some((5, 1))));
+    // Nested tables, and columns counted in characters (not bytes).
+    let nested = "[[object]]\nmesh = \"a.gltf\" # é\n[object.material]\nname = \"é\"; shininess = -1\n";
+    assert!(parse_scene(nested, Path::new(FILE)).is_err());
+    assert_eq!(location_of("[[object]]\nmesh = \"a.gltf\"\n[object.material]\n\"é\" = 1\n"), (4, 1));
+    assert_eq!(location_of("[output]\nbackground = [\"é\", 1, 2]\n"), (2, 14));
+    assert_eq!(location_of("[output]\nwidth = 1\n  height = -3 # é\n"), (3, 12));
 }
 
 fn close(a: Vec3, b: Vec3) -> bool {
@@ -293,7 +321,8 @@ fn unknown_top_level_sections_and_syntax_errors() {
     fails("[lighting]\nmode = 1", "lighting", "unknown field");
     let e = parse_scene("[camera\n", Path::new(FILE)).unwrap_err();
     assert_eq!(e.kind, ErrorKind::Syntax);
-    assert!(e.to_string().contains(FILE) && e.reason.contains("line 1"), "{e}");
+    assert_eq!(e.location.map(|l| (l.line, l.column)), Some((1, 8)), "{e}");
+    assert!(e.to_string().starts_with(&format!("{FILE}:1:8: invalid TOML")), "{e}");
 }
 
 fn assets() -> PathBuf {

@@ -32,7 +32,7 @@ use std::path::Path;
 
 use crate::bounds::Aabb;
 use crate::components::{MeshHandle, Transform};
-use crate::error::{ErrorKind, LoadError};
+use crate::error::{ErrorKind, LoadError, Location};
 use primitive::PrimitiveOut;
 
 /// The far plane of a glTF perspective camera without `zfar` (an infinite projection), or
@@ -128,8 +128,8 @@ pub fn load_gltf_slice(bytes: &[u8], path: &Path) -> Result<GltfAsset, LoadError
     let err = |kind, place: &str, reason: String| LoadError::new(path, kind, place, reason);
     let syntax = |e: gltf::Error| match &e {
         gltf::Error::Deserialize(json) => {
-            let place = format!("line {}, column {}", json.line(), json.column());
-            err(ErrorKind::Syntax, &place, format!("not a glTF or GLB file: {e}"))
+            let at = Location { line: json.line(), column: json.column() };
+            err(ErrorKind::Syntax, "", format!("not a glTF or GLB file: {e}")).at(Some(at))
         }
         gltf::Error::Binary(b) => {
             use gltf::binary::Error as B;

@@ -1,15 +1,73 @@
 //! A checked walk over a TOML table: every read names its field, and [`Fields::finish`]
-//! rejects the fields nobody read.
+//! rejects the fields nobody read. Every error also carries the line and column of the value
+//! (or key) at fault, from the spans of toml's own parse of the same text.
 
 use glam::Vec3;
+use std::ops::Range;
 use std::path::Path;
+use toml::Spanned;
 use toml::Value;
+use toml::de::{DeTable, DeValue};
 
-use crate::error::{ErrorKind, LoadError};
+use crate::error::{ErrorKind, LoadError, Location};
+
+/// Where the values of one table sit in the text: toml's spanned parse of the same table.
+#[derive(Clone)]
+pub struct Spans<'a> {
+    /// The whole file.
+    pub text: &'a str,
+    /// The spanned table (`None` where the spanned parse has no such table).
+    pub table: Option<&'a DeTable<'a>>,
+    /// The table's own span (its header, or its first key).
+    pub span: Option<Range<usize>>,
+}
+
+impl<'a> Spans<'a> {
+    fn location(&self, span: &Range<usize>) -> Option<Location> {
+        Some(Location::of_offset(self.text, span.start))
+    }
+
+    fn value(&self, key: &str) -> Option<&'a Spanned<DeValue<'a>>> {
+        self.table?.get(key)
+    }
+
+    /// The location of `key`'s value; for "unknown field", of the key itself; for a missing
+    /// field, of the table.
+    fn of(&self, key: &str, at_key: bool) -> Option<Location> {
+        let table = self.table?;
+        match table.get_key_value(key) {
+            Some((k, _)) if at_key => self.location(&k.span()),
+            Some((_, v)) => self.location(&v.span()),
+            None => self.span.as_ref().and_then(|s| self.location(s)),
+        }
+    }
+
+    fn child(&self, key: &str) -> Spans<'a> {
+        let v = self.value(key);
+        let table = match v.map(|v| v.get_ref()) {
+            Some(DeValue::Table(t)) => Some(t),
+            _ => None,
+        };
+        Spans { text: self.text, table, span: v.map(|v| v.span()) }
+    }
+
+    fn element(&self, key: &str, i: usize) -> Spans<'a> {
+        let e = match self.value(key).map(|v| v.get_ref()) {
+            Some(DeValue::Array(a)) => a.get(i),
+            _ => None,
+        };
+        let table = match e.map(|v| v.get_ref()) {
+            Some(DeValue::Table(t)) => Some(t),
+            _ => None,
+        };
+        Spans { text: self.text, table, span: e.map(|v| v.span()) }
+    }
+}
 
 /// One TOML table being read, with its path in the file (`light[2]`, `object[0].material`).
 pub struct Fields<'a> {
     table: &'a toml::Table,
+    spans: Spans<'a>,
     path: String,
     file: &'a Path,
     used: Vec<&'a str>,
@@ -28,9 +86,9 @@ fn type_name(v: &Value) -> &'static str {
 }
 
 impl<'a> Fields<'a> {
-    /// Starts reading `table`, found at `path` in `file`.
-    pub fn new(table: &'a toml::Table, path: impl Into<String>, file: &'a Path) -> Fields<'a> {
-        Fields { table, path: path.into(), file, used: Vec::new() }
+    /// Starts reading `table`, found at `path` in `file`, its values at `spans`.
+    pub fn new(table: &'a toml::Table, spans: Spans<'a>, path: impl Into<String>, file: &'a Path) -> Fields<'a> {
+        Fields { table, spans, path: path.into(), file, used: Vec::new() }
     }
 
     /// The full name of a field of this table.
@@ -38,9 +96,14 @@ impl<'a> Fields<'a> {
         if self.path.is_empty() { key.to_string() } else { format!("{}.{key}", self.path) }
     }
 
-    /// An error about `key`.
+    /// An error about `key`, at its value (or, when it is missing, at the table).
     pub fn error(&self, key: &str, reason: impl Into<String>) -> LoadError {
-        LoadError::new(self.file, ErrorKind::Field, self.place(key), reason)
+        LoadError::new(self.file, ErrorKind::Field, self.place(key), reason).at(self.spans.of(key, false))
+    }
+
+    /// The line and column of `key`'s value (of the table when it is missing).
+    pub fn location(&self, key: &str) -> Option<Location> {
+        self.spans.of(key, false)
     }
 
     /// True when the field is present (does not mark it read).
@@ -181,7 +244,7 @@ impl<'a> Fields<'a> {
         let place = self.place(key);
         match self.get(key) {
             None => Ok(None),
-            Some(Value::Table(t)) => Ok(Some(Fields::new(t, place, self.file))),
+            Some(Value::Table(t)) => Ok(Some(Fields::new(t, self.spans.child(key), place, self.file))),
             Some(v) => Err(self.error(key, format!("expected a table, found {}", type_name(v)))),
         }
     }
@@ -195,7 +258,9 @@ impl<'a> Fields<'a> {
                 .iter()
                 .enumerate()
                 .map(|(i, v)| match v {
-                    Value::Table(t) => Ok(Fields::new(t, format!("{place}[{i}]"), self.file)),
+                    Value::Table(t) => {
+                        Ok(Fields::new(t, self.spans.element(key, i), format!("{place}[{i}]"), self.file))
+                    }
                     other => Err(self.error(key, format!("element {i}: expected a table, found {}", type_name(other)))),
                 })
                 .collect(),
@@ -209,7 +274,10 @@ impl<'a> Fields<'a> {
         keys.sort();
         match keys.first() {
             None => Ok(()),
-            Some(k) => Err(self.error(k, "unknown field")),
+            Some(k) => {
+                Err(LoadError::new(self.file, ErrorKind::Field, self.place(k), "unknown field")
+                    .at(self.spans.of(k, true)))
+            }
         }
     }
 }

@@ -5,9 +5,10 @@ use lighting_math::{Attenuation, Cone, Light, LightKind, LightingOptions, Specul
 use material::{Camera, Encoding, Material, Output, ShadingMode};
 use std::path::{Path, PathBuf};
 
-use super::fields::Fields;
+use super::fields::{Fields, Spans};
 use crate::components::Transform;
-use crate::error::{ErrorKind, LoadError};
+use crate::error::{ErrorKind, LoadError, Location};
+use toml::de::DeTable;
 
 /// The largest image side a scene file may ask for.
 pub use material::MAX_IMAGE_SIDE;
@@ -17,6 +18,8 @@ pub use material::MAX_IMAGE_SIDE;
 pub struct ObjectDesc {
     /// The glTF file, resolved relative to the scene file.
     pub mesh: PathBuf,
+    /// Where `mesh` is given in the scene file (for errors about the file it names).
+    pub mesh_at: Option<Location>,
     /// `world = T·R·S·node`.
     pub transform: Transform,
     /// The per-object shading mode.
@@ -47,21 +50,16 @@ pub struct SceneFile {
 const SHADING_MODES: &[(&str, ShadingMode)] =
     &[("flat", ShadingMode::Flat), ("gouraud", ShadingMode::Gouraud), ("phong", ShadingMode::Phong)];
 
-/// `line L, column C` (both from 1, columns in characters) of byte `offset` of `text`.
-fn line_column(text: &str, offset: usize) -> String {
-    let before = text.get(..offset).unwrap_or(text);
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    format!("line {line}, column {column}")
-}
-
 /// Parses scene-file text; `file` names it in errors and anchors relative mesh paths.
 pub fn parse_scene(text: &str, file: &Path) -> Result<SceneFile, LoadError> {
-    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-        let place = e.span().map(|s| line_column(text, s.start)).unwrap_or_default();
-        LoadError::new(file, ErrorKind::Syntax, place, format!("invalid TOML: {}", e.to_string().trim_end()))
-    })?;
-    let mut root = Fields::new(&table, "", file);
+    let syntax = |e: toml::de::Error| {
+        let at = e.span().map(|s| Location::of_offset(text, s.start));
+        LoadError::new(file, ErrorKind::Syntax, "", format!("invalid TOML: {}", e.message().trim_end())).at(at)
+    };
+    let table: toml::Table = text.parse().map_err(syntax)?;
+    let spanned = DeTable::parse(text).map_err(syntax)?;
+    let spans = Spans { text, table: Some(spanned.get_ref()), span: None };
+    let mut root = Fields::new(&table, spans, "", file);
     let camera = match root.table("camera")? {
         Some(t) => Some(camera(t)?),
         None => None,
@@ -243,6 +241,7 @@ fn object(mut t: Fields, dir: &Path) -> Result<ObjectDesc, LoadError> {
         return Err(t.error("mesh", "is empty"));
     }
     let mesh = dir.join(mesh);
+    let mesh_at = t.location("mesh");
     let translation = t.vec3("translation")?.unwrap_or(Vec3::ZERO);
     let rotation = rotation(&mut t)?;
     let scale = t.number_or_vec3("scale")?.unwrap_or(Vec3::ONE);
@@ -255,7 +254,7 @@ fn object(mut t: Fields, dir: &Path) -> Result<ObjectDesc, LoadError> {
         None => None,
     };
     t.finish()?;
-    Ok(ObjectDesc { mesh, transform: Transform { translation, rotation, scale }, shading, material })
+    Ok(ObjectDesc { mesh, mesh_at, transform: Transform { translation, rotation, scale }, shading, material })
 }
 
 /// `rotation` (unit quaternion) or `rotation_deg` (R = Rz·Ry·Rx), exclusive.
