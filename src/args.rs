@@ -4,6 +4,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use kappa::BackendChoice;
 use kappa::lighting_math::{LightingOptions, Specular, TermSet, Viewer};
 use kappa::material::{MAX_IMAGE_SIDE, ShadingMode};
+use kappa::scene::Limits;
 use std::path::PathBuf;
 
 /// kappa renders scenes of classic local illumination (κ = c_a + I_d·c_d + I_s·c_s).
@@ -94,9 +95,23 @@ pub struct Options {
     /// Where E points: to the eye from each point, or along the camera's axis.
     #[arg(long, value_name = "VIEWER")]
     pub viewer: Option<ViewerArg>,
+    /// Lower (or raise) a loading limit, e.g. `--limit triangles=1000000` (repeatable). Names:
+    /// file_bytes, buffer_bytes, triangles, lights, nodes, node_depth, image_side, image_pixels.
+    #[arg(long = "limit", value_name = "NAME=N", value_parser = limit)]
+    pub limits: Vec<(String, u64)>,
 }
 
 impl Options {
+    /// The loading limits: the defaults with every `--limit` applied (each was checked by
+    /// `limit` as it was parsed).
+    pub fn limits(&self) -> Limits {
+        let mut limits = Limits::default();
+        for (name, value) in &self.limits {
+            let _checked_when_parsed = limits.set(name, *value);
+        }
+        limits
+    }
+
     /// `lighting` with the options given on the command line applied.
     pub fn lighting(&self, lighting: LightingOptions) -> LightingOptions {
         LightingOptions {
@@ -170,6 +185,14 @@ fn size(v: &str) -> Result<u32, String> {
         Ok(n) if (1..=MAX_IMAGE_SIDE).contains(&n) => Ok(n),
         _ => Err(format!("expected an integer from 1 to {MAX_IMAGE_SIDE}")),
     }
+}
+
+fn limit(v: &str) -> Result<(String, u64), String> {
+    let (name, value) = v.split_once('=').ok_or("expected NAME=N, e.g. triangles=1000000")?;
+    let name = name.trim();
+    let value = value.trim().replace('_', "").parse::<u64>().map_err(|_| format!("`{value}` is not a whole number"))?;
+    Limits::default().set(name, value)?;
+    Ok((name.to_string(), value))
 }
 
 fn backend(v: &str) -> Result<BackendChoice, String> {

@@ -64,7 +64,7 @@ fn run(cmd: Command) -> Result<(), Error> {
 }
 
 fn load(opts: &Options) -> Result<Scene, Error> {
-    let mut scene = Scene::load(&opts.scene)?;
+    let mut scene = Scene::load_with(&opts.scene, &opts.limits())?;
     if scene.world.query::<&kappa::scene::MeshHandle>().iter().next().is_none() {
         eprintln!("kappa: warning: {} has no objects: the image shows only the background", opts.scene.display());
     }

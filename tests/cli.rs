@@ -376,13 +376,37 @@ fn bad_arguments_exit_non_zero_with_one_message() {
         "`glow` is not one of ambient, diffuse, specular, emissive",
     );
     fails_with(&["render", "assets/scenes/showcase.toml", "-o", "x.png", "--viewer", "near"], "invalid value 'near'");
+    fails_with(
+        &["info", "assets/scenes/showcase.toml", "--limit", "polys=3"],
+        "unknown limit `polys`; known: file_bytes",
+    );
+    fails_with(&["info", "assets/scenes/showcase.toml", "--limit", "triangles"], "expected NAME=N");
+    fails_with(&["info", "assets/scenes/showcase.toml", "--limit", "lights=-1"], "`-1` is not a whole number");
+    fails_with(
+        &["info", "assets/scenes/showcase.toml", "--limit", "image_side=99999"],
+        "`image_side` cannot exceed 16384",
+    );
+}
+
+#[test]
+fn limits_given_on_the_command_line_are_errors_naming_the_limit() {
+    fails_with(
+        &["info", "assets/models/sphere.gltf", "--limit", "triangles=1000"],
+        "sphere.gltf: meshes: 2208 triangles: over the limit `triangles` = 1000",
+    );
+    fails_with(
+        &["info", "assets/models/sphere.gltf", "--limit", "file_bytes=100"],
+        "over the limit `file_bytes` = 100",
+    );
+    let o = kappa(&["info", "assets/models/sphere.gltf", "--limit", "triangles=2_208", "--limit", "lights=10"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
 }
 
 #[test]
 fn bad_inputs_exit_non_zero_naming_the_file_and_place() {
     fails_with(&["info", "no/such/scene.toml"], "no/such/scene.toml: cannot read");
     fails_with(&["info", "README.md"], "expected a .toml scene file or a .gltf/.glb model");
-    fails_with(&["info", "assets/broken/unknown_field.toml"], "unknown_field.toml: camera.zoom: unknown field");
+    fails_with(&["info", "assets/broken/unknown_field.toml"], "unknown_field.toml:3:1: camera.zoom: unknown field");
     fails_with(&["info", "assets/broken/index_out_of_range.gltf"], "meshes[0].primitives[0]: indices: index 7");
     fails_with(
         &["info", "assets/broken/uri_http.gltf"],
@@ -402,7 +426,8 @@ fn every_broken_file_fails_cleanly_through_the_command() {
     for e in std::fs::read_dir(root().join("assets/broken")).unwrap() {
         let p = e.unwrap().path();
         let name = p.file_name().unwrap().to_str().unwrap().to_string();
-        if name == "README.md" || name == "valid_triangle.gltf" {
+        // The valid files of the corpus (see crates/scene/tests/broken_inputs.rs).
+        if name == "README.md" || name == "valid_triangle.gltf" || name == "wide_nodes.gltf" {
             continue;
         }
         fails_with(&["info", p.to_str().unwrap()], &name.replace(".toml", "").replace(".gltf", "").replace(".glb", ""));

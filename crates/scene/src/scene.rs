@@ -9,11 +9,12 @@ use std::path::{Path, PathBuf};
 
 use crate::bounds::Aabb;
 use crate::components::{ActiveCamera, FramingCamera, LightSource, MeshHandle, Name, Parent, Transform};
-use crate::error::{ErrorKind, LoadError};
+use crate::error::{ErrorKind, LoadError, Location};
 use crate::gather::{FrameSettings, build_frame, build_frame_report};
-use crate::gltf::{GltfAsset, GltfReport, load_gltf};
+use crate::gltf::{GltfAsset, GltfReport, load_gltf_with};
+use crate::limits::Limits;
 use crate::report::GatherReport;
-use crate::scene_file::{SceneFile, parse_scene};
+use crate::scene_file::{SceneFile, parse_scene_with};
 use crate::spawn::{SpawnOptions, spawn_asset};
 use crate::{GlobalTransform, propagate_transforms};
 
@@ -110,11 +111,17 @@ impl Scene {
         Scene { world: World::new(), settings: FrameSettings::default(), report, program_camera: None }
     }
 
-    /// Loads a scene file (`.toml`) or a glTF file (`.gltf`, `.glb`).
+    /// Loads a scene file (`.toml`) or a glTF file (`.gltf`, `.glb`), within the default
+    /// [`Limits`].
     pub fn load(path: &Path) -> Result<Scene, LoadError> {
+        Scene::load_with(path, &Limits::default())
+    }
+
+    /// [`Scene::load`] within `limits` (over one, the error's kind is [`ErrorKind::Limit`]).
+    pub fn load_with(path: &Path, limits: &Limits) -> Result<Scene, LoadError> {
         match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-            Some("toml") => Scene::from_scene_file(path),
-            Some("gltf") | Some("glb") => Scene::from_gltf(path),
+            Some("toml") => Scene::scene_file_with(path, limits),
+            Some("gltf") | Some("glb") => Scene::gltf_with(path, limits),
             _ => Err(LoadError::new(path, ErrorKind::Io, "", "expected a .toml scene file or a .gltf/.glb model")),
         }
     }
@@ -123,7 +130,11 @@ impl Scene {
     /// without one, the camera frames the model) and its lights (without any, the
     /// [`default_lights`] are added).
     pub fn from_gltf(path: &Path) -> Result<Scene, LoadError> {
-        let asset = load_gltf(path)?;
+        Scene::gltf_with(path, &Limits::default())
+    }
+
+    fn gltf_with(path: &Path, limits: &Limits) -> Result<Scene, LoadError> {
+        let asset = load_gltf_with(path, limits)?;
         let mut scene = Scene::new();
         scene.report.file = path.to_path_buf();
         spawn_asset(&mut scene.world, &asset, Default::default(), &file_stem(path), SpawnOptions::default());
@@ -141,8 +152,17 @@ impl Scene {
 
     /// Loads a scene file (see [`crate::scene_file`]).
     pub fn from_scene_file(path: &Path) -> Result<Scene, LoadError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| LoadError::new(path, ErrorKind::Io, "", format!("cannot read: {e}")))?;
+        Scene::scene_file_with(path, &Limits::default())
+    }
+
+    fn scene_file_with(path: &Path, limits: &Limits) -> Result<Scene, LoadError> {
+        let bytes = limits.read(path)?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            let at = e.utf8_error().valid_up_to();
+            let text = String::from_utf8_lossy(&e.as_bytes()[..at]).into_owned();
+            let reason = format!("not UTF-8 text (invalid byte {:#04x} at byte {at})", e.as_bytes()[at]);
+            LoadError::new(path, ErrorKind::Syntax, "", reason).at(Some(Location::of_offset(&text, at)))
+        })?;
         if text.trim().is_empty() {
             // Every section has defaults, but an empty file is a mistake, not a scene.
             return Err(LoadError::new(
@@ -152,12 +172,16 @@ impl Scene {
                 "the file is empty (a scene file needs at least one [[object]] or [[light]])",
             ));
         }
-        let file = parse_scene(&text, path)?;
-        Scene::from_parsed(&file, path)
+        let file = parse_scene_with(&text, path, limits)?;
+        Scene::parsed_with(&file, path, limits)
     }
 
     /// Builds the world of a parsed scene file; `path` names it in errors.
     pub fn from_parsed(file: &SceneFile, path: &Path) -> Result<Scene, LoadError> {
+        Scene::parsed_with(file, path, &Limits::default())
+    }
+
+    fn parsed_with(file: &SceneFile, path: &Path, limits: &Limits) -> Result<Scene, LoadError> {
         let mut scene = Scene::new();
         scene.report.file = path.to_path_buf();
         scene.settings = FrameSettings {
@@ -170,6 +194,7 @@ impl Scene {
             scene.world.spawn((LightSource(*l), Name(format!("light[{i}]"))));
         }
         let mut cache: HashMap<PathBuf, GltfAsset> = HashMap::new();
+        let (mut triangles, mut lights) = (0u64, file.lights.len() as u64);
         for (i, obj) in file.objects.iter().enumerate() {
             let place = format!("object[{i}].mesh");
             let ext = obj.mesh.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
@@ -192,7 +217,7 @@ impl Scene {
                     )
                     .at(obj.mesh_at));
                 }
-                let asset = load_gltf(&obj.mesh).map_err(|mut e| {
+                let asset = load_gltf_with(&obj.mesh, limits).map_err(|mut e| {
                     e.reason = format!("{} (the mesh of object[{i}] in {})", e.reason, path.display());
                     e
                 })?;
@@ -200,6 +225,11 @@ impl Scene {
                 cache.insert(obj.mesh.clone(), asset);
             }
             let Some(asset) = cache.get(&obj.mesh) else { continue };
+            triangles += asset.triangle_count() as u64;
+            lights += asset.lights().count() as u64;
+            let over = |r| LoadError::new(path, ErrorKind::Limit, format!("object[{i}]"), r).at(obj.mesh_at);
+            Limits::check("triangles", "triangles in the scene", triangles, limits.triangles).map_err(over)?;
+            Limits::check("lights", "lights in the scene", lights, limits.lights).map_err(over)?;
             let opts = SpawnOptions { material: obj.material, shading: obj.shading };
             spawn_asset(&mut scene.world, asset, obj.transform, &format!("object[{i}]"), opts);
         }

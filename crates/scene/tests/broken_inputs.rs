@@ -2,7 +2,10 @@
 //! none panics.
 
 use scene::{ErrorKind, Scene};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 fn broken(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/broken").join(name)
@@ -72,6 +75,24 @@ const CASES: &[(&str, ErrorKind, &str, &str, &str)] = &[
     ("truncated.glb", ErrorKind::Syntax, "GLB Json chunk", "not a glTF or GLB", ""),
     ("not_a_glb.glb", ErrorKind::Syntax, "GLB header", "not a glTF or GLB", ""),
     ("malformed.toml", ErrorKind::Syntax, "", "invalid TOML", "1:8"),
+    ("non_utf8.toml", ErrorKind::Syntax, "", "not UTF-8 text (invalid byte 0xe9 at byte 32)", "3:6"),
+    ("non_utf8.gltf", ErrorKind::Syntax, "", "invalid unicode code point", "3:38"),
+    ("padded.gltf", ErrorKind::Syntax, "", "trailing characters", "73:1"),
+    ("padded.glb", ErrorKind::Syntax, "GLB header", "the declared length 528 is not the file's 552 bytes", ""),
+    ("nan_normal.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "NORMAL: element 1 is not finite", ""),
+    ("inf_color.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "COLOR_0: element 1 is not finite", ""),
+    ("uri_https.gltf", ErrorKind::Gltf, "buffers[0]", "has a scheme", ""),
+    ("uri_file_scheme.gltf", ErrorKind::Gltf, "buffers[0]", "`file:///etc/passwd` has a scheme", ""),
+    ("uri_unc.gltf", ErrorKind::Gltf, "buffers[0]", "is an absolute path", ""),
+    ("uri_backslash.gltf", ErrorKind::Gltf, "buffers[0]", "leaves the asset's folder", ""),
+    ("uri_percent_dotdot.gltf", ErrorKind::Gltf, "buffers[0]", "leaves the asset's folder", ""),
+    (
+        "huge_image.gltf",
+        ErrorKind::Limit,
+        "images[0]",
+        "10000000000 pixels (100000×100000): over the limit `image_pixels`",
+        "",
+    ),
     ("empty.toml", ErrorKind::Syntax, "", "the file is empty", ""),
     ("unknown_field.toml", ErrorKind::Field, "camera.zoom", "unknown field", "3:1"),
     ("wrong_type.toml", ErrorKind::Field, "camera.eye", "expected an array of 3 numbers, found a string", "2:7"),
@@ -84,12 +105,102 @@ const CASES: &[(&str, ErrorKind, &str, &str, &str)] = &[
     ("unknown_preset.toml", ErrorKind::Field, "object[0].material.preset", "\"unobtainium\" is not a preset", "4:10"),
 ];
 
+/// Hostile files that are valid: each loads, within the same time and memory bounds.
+const VALID: &[&str] = &["wide_nodes.gltf", "valid_triangle.gltf", "broken_mesh.toml"];
+
+/// The bound on loading any corpus file, stated in `assets/broken/README.md`: one second, and a
+/// peak of heap memory of 256 KiB, plus 64 bytes per byte of the file, plus 4 KiB per node.
+const SECONDS: f64 = 1.0;
+fn memory_bound(file_bytes: u64, nodes: u64) -> u64 {
+    256 * 1024 + 64 * file_bytes + 4096 * nodes
+}
+
+/// The number of nodes a `.gltf` file declares (0 for other files, or when it does not parse;
+/// GLB files are not given to the gltf crate unchecked: see `glb_length_short.glb`).
+fn nodes_of(path: &Path) -> u64 {
+    if path.extension().is_none_or(|e| e != "gltf") {
+        return 0;
+    }
+    let bytes = std::fs::read(path).unwrap_or_default();
+    gltf::Gltf::from_slice_without_validation(&bytes).map_or(0, |g| g.document.nodes().count() as u64)
+}
+
+/// Counts the heap bytes in use, and their peak, per thread (tests run on several threads).
+struct Peak;
+thread_local! {
+    static IN_USE: Cell<u64> = const { Cell::new(0) };
+    static PEAK: Cell<u64> = const { Cell::new(0) };
+}
+fn track(delta: i64) {
+    let _ = IN_USE.try_with(|u| {
+        let now = u.get().saturating_add_signed(delta);
+        u.set(now);
+        let _ = PEAK.try_with(|p| p.set(p.get().max(now)));
+    });
+}
+// SAFETY: forwards to the system allocator unchanged; only counts.
+#[allow(unsafe_code)]
+unsafe impl GlobalAlloc for Peak {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        track(layout.size() as i64);
+        // SAFETY: the caller's contract is passed on unchanged.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        track(-(layout.size() as i64));
+        // SAFETY: as above.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        track(new_size as i64 - layout.size() as i64);
+        // SAFETY: as above.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+#[global_allocator]
+static GLOBAL: Peak = Peak;
+
+/// Loads `path`, with the seconds it took and the peak heap bytes above those in use before.
+fn measured_load(path: &Path) -> (Result<Scene, scene::LoadError>, f64, u64) {
+    let base = IN_USE.with(Cell::get);
+    PEAK.with(|p| p.set(base));
+    let t0 = Instant::now();
+    let r = Scene::load(path);
+    let secs = t0.elapsed().as_secs_f64();
+    (r, secs, PEAK.with(Cell::get) - base)
+}
+
+fn within_bounds(file: &str, secs: f64, peak: u64, failures: &mut Vec<String>) {
+    let size = std::fs::metadata(broken(file)).map(|m| m.len()).unwrap_or(0);
+    let bound = memory_bound(size, nodes_of(&broken(file)));
+    if secs > SECONDS || peak > bound {
+        failures.push(format!("{file}: {secs:.3} s, {peak} bytes at peak (bound {bound})"));
+    }
+}
+
+#[test]
+fn hostile_valid_files_load_within_the_bounds() {
+    let mut failures = Vec::new();
+    for file in VALID {
+        let (r, secs, peak) = measured_load(&broken(file));
+        match r {
+            Ok(_) => within_bounds(file, secs, peak, &mut failures),
+            // A valid scene file naming a broken model: its error is checked below.
+            Err(_) if *file == "broken_mesh.toml" => within_bounds(file, secs, peak, &mut failures),
+            Err(e) => failures.push(format!("{file}: {e}")),
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
 #[test]
 fn every_broken_file_is_a_clear_error() {
     let mut failures = Vec::new();
     for &(file, kind, place, reason, at) in CASES {
         let path = broken(file);
-        match Scene::load(&path) {
+        let (r, secs, peak) = measured_load(&path);
+        within_bounds(file, secs, peak, &mut failures);
+        match r {
             Ok(_) => failures.push(format!("{file}: loaded without error")),
             Err(e) => {
                 let shown = e.to_string();
@@ -115,10 +226,10 @@ fn the_corpus_has_no_untested_file() {
     let mut names: Vec<String> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n != "README.md" && n != "valid_triangle.gltf" && n != "broken_mesh.toml")
+        .filter(|n| n != "README.md")
         .collect();
     names.sort();
-    let tested: Vec<&str> = CASES.iter().map(|c| c.0).collect();
+    let tested: Vec<&str> = CASES.iter().map(|c| c.0).chain(VALID.iter().copied()).collect();
     let untested: Vec<&String> = names.iter().filter(|n| !tested.contains(&n.as_str())).collect();
     assert!(untested.is_empty(), "untested corpus files: {untested:?}");
 }

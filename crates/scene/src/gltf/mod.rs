@@ -19,6 +19,7 @@
 //! ignored and reported.
 
 pub mod accessor;
+pub mod images;
 pub mod light;
 pub mod primitive;
 pub mod uri;
@@ -33,6 +34,7 @@ use std::path::Path;
 use crate::bounds::Aabb;
 use crate::components::{MeshHandle, Transform};
 use crate::error::{ErrorKind, LoadError, Location};
+use crate::limits::Limits;
 use primitive::PrimitiveOut;
 
 /// The far plane of a glTF perspective camera without `zfar` (an infinite projection), or
@@ -115,16 +117,26 @@ impl GltfAsset {
     }
 }
 
-/// Loads a `.gltf` or `.glb` file; buffers are resolved relative to its folder.
+/// Loads a `.gltf` or `.glb` file; buffers are resolved relative to its folder. Within the
+/// default [`Limits`].
 pub fn load_gltf(path: &Path) -> Result<GltfAsset, LoadError> {
-    let bytes =
-        std::fs::read(path).map_err(|e| LoadError::new(path, ErrorKind::Io, "", format!("cannot read: {e}")))?;
-    load_gltf_slice(&bytes, path)
+    load_gltf_with(path, &Limits::default())
+}
+
+/// [`load_gltf`] within `limits`.
+pub fn load_gltf_with(path: &Path, limits: &Limits) -> Result<GltfAsset, LoadError> {
+    let bytes = limits.read(path)?;
+    load_gltf_slice_with(&bytes, path, limits)
 }
 
 /// Loads glTF or GLB bytes; `path` names the file in errors, and its folder is where relative
-/// buffer URIs are looked up.
+/// buffer URIs are looked up. Within the default [`Limits`].
 pub fn load_gltf_slice(bytes: &[u8], path: &Path) -> Result<GltfAsset, LoadError> {
+    load_gltf_slice_with(bytes, path, &Limits::default())
+}
+
+/// [`load_gltf_slice`] within `limits`.
+pub fn load_gltf_slice_with(bytes: &[u8], path: &Path, limits: &Limits) -> Result<GltfAsset, LoadError> {
     let err = |kind, place: &str, reason: String| LoadError::new(path, kind, place, reason);
     let syntax = |e: gltf::Error| match &e {
         gltf::Error::Deserialize(json) => {
@@ -151,6 +163,11 @@ pub fn load_gltf_slice(bytes: &[u8], path: &Path) -> Result<GltfAsset, LoadError
                 format!("not a glTF or GLB file: the declared length {length} is shorter than the 12-byte header");
             return Err(err(ErrorKind::Syntax, "GLB header", reason));
         }
+        // The spec's length is the whole file's: bytes past it (or missing) mean a damaged file.
+        if length as usize != bytes.len() && length as usize <= bytes.len() {
+            let reason = format!("the declared length {length} is not the file's {} bytes", bytes.len());
+            return Err(err(ErrorKind::Syntax, "GLB header", reason));
+        }
     }
     let unchecked = gltf::Gltf::from_slice_without_validation(bytes).map_err(syntax)?;
     // The gltf crate's validator indexes the POSITION accessor without a bounds check (it
@@ -173,10 +190,53 @@ pub fn load_gltf_slice(bytes: &[u8], path: &Path) -> Result<GltfAsset, LoadError
             return Err(err(ErrorKind::Gltf, "extensionsRequired", format!("extension `{ext}` is not supported")));
         }
     }
+    let limit = |(p, r): Fail| err(ErrorKind::Limit, &p, r);
+    check_sizes(&gltf.document, limits).map_err(limit)?;
     let dir = path.parent().unwrap_or(Path::new("."));
-    let buffers =
-        load_buffers(&gltf.document, gltf.blob.as_deref(), dir).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))?;
-    build_asset(&gltf.document, &buffers).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))
+    let buffers = load_buffers(&gltf.document, gltf.blob.as_deref(), dir, limits)
+        .map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))?;
+    let mut unreadable = Vec::new();
+    images::check(&gltf.document, &buffers, dir, limits, &mut unreadable).map_err(|(k, p, r)| err(k, &p, r))?;
+    let mut asset = build_asset(&gltf.document, &buffers).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))?;
+    asset.report.ignored.extend(unreadable);
+    let triangles = asset.triangle_count() as u64;
+    Limits::check("triangles", "triangles", triangles, limits.triangles).map_err(|r| limit(("meshes".into(), r)))?;
+    let lights = asset.lights().count() as u64;
+    Limits::check("lights", "lights", lights, limits.lights).map_err(|r| limit(("KHR_lights_punctual".into(), r)))?;
+    Ok(asset)
+}
+
+/// The declared buffer bytes, and the node count and depth of the default scene, against
+/// `limits` (before any buffer is read or node visited for the asset). Cycles are left to
+/// [`build_asset`], which names them.
+fn check_sizes(doc: &Document, limits: &Limits) -> Result<(), Fail> {
+    for b in doc.buffers() {
+        if let gltf::buffer::Source::Uri(uri) = b.source()
+            && !uri.starts_with("data:")
+        {
+            Limits::check("file_bytes", "bytes declared for the file", b.length() as u64, limits.file_bytes)
+                .map_err(|r| (format!("buffers[{}]", b.index()), r))?;
+        }
+    }
+    let declared: u64 = doc.buffers().map(|b| b.length() as u64).sum();
+    Limits::check("buffer_bytes", "buffer bytes declared", declared, limits.buffer_bytes)
+        .map_err(|r| ("buffers".to_string(), r))?;
+    let Some(scene) = doc.default_scene().or_else(|| doc.scenes().next()) else { return Ok(()) };
+    let mut seen = vec![false; doc.nodes().count()];
+    let mut stack: Vec<(gltf::Node, u64)> = scene.nodes().map(|n| (n, 1)).collect();
+    let mut nodes = 0u64;
+    while let Some((node, depth)) = stack.pop() {
+        match seen.get_mut(node.index()) {
+            Some(s) if !*s => *s = true,
+            _ => continue,
+        }
+        nodes += 1;
+        let place = || format!("nodes[{}]", node.index());
+        Limits::check("node_depth", "levels of nodes", depth, limits.node_depth).map_err(|r| (place(), r))?;
+        Limits::check("nodes", "nodes", nodes, limits.nodes).map_err(|r| (place(), r))?;
+        stack.extend(node.children().map(|c| (c, depth + 1)));
+    }
+    Ok(())
 }
 
 /// Every primitive's POSITION accessor index names an accessor of the file.
@@ -203,7 +263,7 @@ const SUPPORTED_EXTENSIONS: [&str; 2] = ["KHR_lights_punctual", "KHR_materials_e
 
 type Fail = (String, String);
 
-fn load_buffers(doc: &Document, blob: Option<&[u8]>, dir: &Path) -> Result<Vec<Vec<u8>>, Fail> {
+fn load_buffers(doc: &Document, blob: Option<&[u8]>, dir: &Path, limits: &Limits) -> Result<Vec<Vec<u8>>, Fail> {
     let mut out = Vec::new();
     for b in doc.buffers() {
         let place = format!("buffers[{}]", b.index());
@@ -211,7 +271,11 @@ fn load_buffers(doc: &Document, blob: Option<&[u8]>, dir: &Path) -> Result<Vec<V
             gltf::buffer::Source::Bin => {
                 blob.ok_or((place.clone(), "refers to a GLB binary chunk the file lacks".into()))?.to_vec()
             }
-            gltf::buffer::Source::Uri(uri) => uri::resolve(uri, dir).map_err(|r| (place.clone(), r))?,
+            gltf::buffer::Source::Uri(uri) => {
+                // A file is read up to its declared length (one byte more shows it is longer).
+                let most = (b.length() as u64 + 1).min(limits.file_bytes);
+                uri::resolve(uri, dir, most).map_err(|r| (place.clone(), r))?
+            }
         };
         if data.len() < b.length() {
             return Err((place, format!("byteLength is {} but the data has {} bytes", b.length(), data.len())));

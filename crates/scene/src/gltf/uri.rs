@@ -1,5 +1,6 @@
 //! Buffer URIs: `data:` URIs, and relative files inside the asset's folder, nothing else.
 
+use std::io::Read;
 use std::path::{Component, Path, PathBuf};
 
 /// Decodes standard base64 (with optional `=` padding; no whitespace).
@@ -77,8 +78,9 @@ pub fn relative_path(uri: &str, dir: &Path) -> Result<PathBuf, String> {
 }
 
 /// The bytes a buffer URI names: a `data:` URI, or a relative file inside `dir` (after
-/// resolving symbolic links, it must still be inside `dir`).
-pub fn resolve(uri: &str, dir: &Path) -> Result<Vec<u8>, String> {
+/// resolving symbolic links, it must still be inside `dir`), of which at most `most` bytes are
+/// read.
+pub fn resolve(uri: &str, dir: &Path, most: u64) -> Result<Vec<u8>, String> {
     if uri.starts_with("data:") {
         return data_uri(uri);
     }
@@ -88,7 +90,10 @@ pub fn resolve(uri: &str, dir: &Path) -> Result<Vec<u8>, String> {
     if !real.starts_with(&real_dir) {
         return Err(format!("URI `{uri}` leads outside the asset's folder (through a link)"));
     }
-    std::fs::read(&real).map_err(|e| format!("cannot read `{}`: {e}", path.display()))
+    let cannot = |e: std::io::Error| format!("cannot read `{}`: {e}", path.display());
+    let mut bytes = Vec::new();
+    std::fs::File::open(&real).and_then(|f| f.take(most).read_to_end(&mut bytes)).map_err(cannot)?;
+    Ok(bytes)
 }
 
 #[cfg(test)]
@@ -114,8 +119,8 @@ mod tests {
         std::fs::write(outside.join("data.bin"), [1, 2, 3]).unwrap();
         std::fs::write(inside.join("ok.bin"), [4, 5]).unwrap();
         let _ = std::os::unix::fs::symlink(outside.join("data.bin"), inside.join("link.bin"));
-        assert_eq!(resolve("ok.bin", &inside).unwrap(), [4, 5]);
-        let err = resolve("link.bin", &inside).unwrap_err();
+        assert_eq!(resolve("ok.bin", &inside, u64::MAX).unwrap(), [4, 5]);
+        let err = resolve("link.bin", &inside, u64::MAX).unwrap_err();
         assert!(err.contains("through a link"), "{err}");
         let _ = std::fs::remove_dir_all(&root);
     }

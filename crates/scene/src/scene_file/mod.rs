@@ -5,5 +5,4 @@
 mod fields;
 mod parse;
 
-pub use fields::Fields;
-pub use parse::{MAX_IMAGE_SIDE, ObjectDesc, SceneFile, euler_deg, parse_scene};
+pub use parse::{MAX_IMAGE_SIDE, ObjectDesc, SceneFile, euler_deg, parse_scene, parse_scene_with};

@@ -8,8 +8,10 @@ use std::path::{Path, PathBuf};
 use super::fields::{Fields, Spans};
 use crate::components::Transform;
 use crate::error::{ErrorKind, LoadError, Location};
+use crate::limits::Limits;
 use toml::de::DeTable;
 
+use material::MAX_IMAGE_PIXELS;
 /// The largest image side a scene file may ask for.
 pub use material::MAX_IMAGE_SIDE;
 
@@ -50,8 +52,14 @@ pub struct SceneFile {
 const SHADING_MODES: &[(&str, ShadingMode)] =
     &[("flat", ShadingMode::Flat), ("gouraud", ShadingMode::Gouraud), ("phong", ShadingMode::Phong)];
 
-/// Parses scene-file text; `file` names it in errors and anchors relative mesh paths.
+/// Parses scene-file text; `file` names it in errors and anchors relative mesh paths. Within
+/// the default [`Limits`].
 pub fn parse_scene(text: &str, file: &Path) -> Result<SceneFile, LoadError> {
+    parse_scene_with(text, file, &Limits::default())
+}
+
+/// [`parse_scene`] within `limits` (the output size and the number of lights).
+pub fn parse_scene_with(text: &str, file: &Path, limits: &Limits) -> Result<SceneFile, LoadError> {
     let syntax = |e: toml::de::Error| {
         let at = e.span().map(|s| Location::of_offset(text, s.start));
         LoadError::new(file, ErrorKind::Syntax, "", format!("invalid TOML: {}", e.message().trim_end())).at(at)
@@ -65,14 +73,18 @@ pub fn parse_scene(text: &str, file: &Path) -> Result<SceneFile, LoadError> {
         None => None,
     };
     let output = match root.table("output")? {
-        Some(t) => output(t)?,
+        Some(t) => output(t, limits)?,
         None => Output::default(),
     };
     let (lighting, cull_back_faces, shading) = match root.table("shading")? {
         Some(t) => shading(t)?,
         None => (LightingOptions::default(), false, ShadingMode::Phong),
     };
-    let lights = root.tables("light")?.into_iter().map(light).collect::<Result<Vec<_>, _>>()?;
+    let light_tables = root.tables("light")?;
+    if let Err(r) = Limits::check("lights", "lights", light_tables.len() as u64, limits.lights) {
+        return Err(LoadError::new(file, ErrorKind::Limit, "light", r).at(root.location("light")));
+    }
+    let lights = light_tables.into_iter().map(light).collect::<Result<Vec<_>, _>>()?;
     let dir = file.parent().unwrap_or(Path::new(""));
     let objects = root.tables("object")?.into_iter().map(|t| object(t, dir)).collect::<Result<Vec<_>, _>>()?;
     root.finish()?;
@@ -105,13 +117,18 @@ fn camera(mut t: Fields) -> Result<Camera, LoadError> {
     Ok(Camera { eye, target, up, fov_y_deg, near, far })
 }
 
-fn output(mut t: Fields) -> Result<Output, LoadError> {
-    let width = t.uint("width", MAX_IMAGE_SIDE)?.unwrap_or(640);
-    let height = t.uint("height", MAX_IMAGE_SIDE)?.unwrap_or(480);
+fn output(mut t: Fields, limits: &Limits) -> Result<Output, LoadError> {
+    let side = limits.image_side.min(MAX_IMAGE_SIDE);
+    let width = t.uint("width", side)?.unwrap_or(640);
+    let height = t.uint("height", side)?.unwrap_or(480);
     for (k, v) in [("width", width), ("height", height)] {
         if v == 0 {
             return Err(t.error(k, "must be at least 1"));
         }
+    }
+    let pixels = width as u64 * height as u64;
+    if let Err(r) = Limits::check("image_pixels", "pixels", pixels, limits.image_pixels.min(MAX_IMAGE_PIXELS)) {
+        return Err(LoadError { kind: ErrorKind::Limit, ..t.error("height", r) });
     }
     let background = t.color("background")?.unwrap_or(Vec3::ZERO);
     let encoding = t.choice("encoding", &[("srgb", Encoding::Srgb), ("linear", Encoding::Linear)])?.unwrap_or_default();

@@ -1,0 +1,51 @@
+//! The images of a glTF file: their declared sizes, read from their headers only (nothing is
+//! decoded), against [`Limits::image_pixels`], so that an image claiming 10¹⁰ pixels is refused
+//! before any decoder sees it.
+
+use gltf::Document;
+use std::io::Cursor;
+use std::path::Path;
+
+use super::uri;
+use crate::error::ErrorKind;
+use crate::limits::Limits;
+
+/// How many bytes of an image file are read to find its size.
+const HEADER_BYTES: u64 = 64 * 1024;
+
+/// The width and height in an image's header, `None` when the format is not recognised.
+pub fn header_size(bytes: &[u8]) -> Option<(u32, u32)> {
+    image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().ok()?.into_dimensions().ok()
+}
+
+/// Checks every image's declared size against `limits`; images whose header cannot be read are
+/// noted in `unreadable` (textures are not drawn, so they are not an error).
+pub fn check(
+    doc: &Document,
+    buffers: &[Vec<u8>],
+    dir: &Path,
+    limits: &Limits,
+    unreadable: &mut Vec<String>,
+) -> Result<(), (ErrorKind, String, String)> {
+    for img in doc.images() {
+        let place = format!("images[{}]", img.index());
+        let bytes = match img.source() {
+            gltf::image::Source::View { view, .. } => {
+                let data = buffers.get(view.buffer().index()).map(Vec::as_slice).unwrap_or_default();
+                data.get(view.offset()..view.offset().saturating_add(view.length())).unwrap_or_default().to_vec()
+            }
+            gltf::image::Source::Uri { uri, .. } => {
+                uri::resolve(uri, dir, HEADER_BYTES).map_err(|r| (ErrorKind::Gltf, place.clone(), r))?
+            }
+        };
+        match header_size(&bytes) {
+            Some((w, h)) => {
+                let pixels = w as u64 * h as u64;
+                Limits::check("image_pixels", &format!("pixels ({w}×{h})"), pixels, limits.image_pixels)
+                    .map_err(|r| (ErrorKind::Limit, place, r))?;
+            }
+            None => unreadable.push(format!("{place}: not a PNG or JPEG image kappa can read")),
+        }
+    }
+    Ok(())
+}
