@@ -104,7 +104,9 @@ impl Game {
         );
         if let Ok(mut t) = w.get::<&mut Transform>(self.ball) {
             let step = dir.normalize_or_zero() * SPEED * input.dt;
-            t.translation = (t.translation + step).clamp(Vec3::new(-BOUND, 0.5, -BOUND), Vec3::new(BOUND, 0.5, BOUND));
+            let at =
+                (t.translation.as_vec3() + step).clamp(Vec3::new(-BOUND, 0.5, -BOUND), Vec3::new(BOUND, 0.5, BOUND));
+            t.translation = at.as_dvec3();
             // Rolling: turn about the axis across the motion by distance / radius.
             let across = Vec3::Y.cross(step);
             if let Some(axis) = across.try_normalize() {
@@ -121,7 +123,7 @@ impl Game {
             t.rotation = Quat::from_rotation_y(input.time * 1.2) * Quat::from_rotation_x(0.4);
         }
         if let Ok(mut t) = w.get::<&mut Transform>(self.lamp) {
-            t.translation = Vec3::new(3.0 * (input.time * 0.8).cos(), 2.0, 3.0 * (input.time * 0.8).sin());
+            t.translation = Vec3::new(3.0 * (input.time * 0.8).cos(), 2.0, 3.0 * (input.time * 0.8).sin()).as_dvec3();
         }
         // The spot blinks: on for 0.6 s, off for 0.4 s.
         let on = (input.time % 1.0) < 0.6;
@@ -220,7 +222,7 @@ mod tests {
         let mut scene = Scene::new();
         let mut game = Game::new(&mut scene);
         let ball = game.ball;
-        let at = |scene: &Scene| scene.world.get::<&Transform>(ball).unwrap().translation;
+        let at = |scene: &Scene| scene.world.get::<&Transform>(ball).unwrap().translation.as_vec3();
         let start = at(&scene);
         let right = Input::new(1, 0.1, 0.5, (64, 48)).with_held(&[Key::Right]);
         game.update(&mut scene, &right);

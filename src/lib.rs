@@ -33,7 +33,7 @@
 //! let mut first = Vec::new();
 //! for frame_number in 0..2 {
 //!     // Move the light each frame, then gather and render.
-//!     scene.world.get::<&mut Transform>(lamp).unwrap().translation.x = frame_number as f32 * 1.5;
+//!     scene.world.get::<&mut Transform>(lamp).unwrap().translation.x = frame_number as f64 * 1.5;
 //!     let frame = scene.frame();
 //!     assert_eq!(frame.draws.len(), 1);
 //!     backend.render_into(&frame, &mut image).unwrap();

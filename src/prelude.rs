@@ -23,7 +23,7 @@ pub use crate::{Backend, BackendChoice, Error, Selected, render_scene, save_png,
 pub use lighting_math::{Attenuation, Cone, Light, LightKind, LightingOptions, Specular, TermSet, Viewer};
 pub use material::shapes;
 pub use material::{Camera, Encoding, Extras, Frame, Material, Mesh, Output, Rendered, ShadingMode};
-pub use scene::glam::{Mat3, Mat4, Quat, Vec2, Vec3, Vec4};
+pub use scene::glam::{DMat4, DVec3, Mat3, Mat4, Quat, Vec2, Vec3, Vec4};
 pub use scene::hecs::{Entity, World};
 pub use scene::{
     ActiveCamera, FrameSettings, GlobalTransform, LightSource, MeshHandle, Name, Parent, Scene, Shading, Transform,

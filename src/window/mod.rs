@@ -15,10 +15,10 @@
 //! kappa::window::run(&mut scene, WindowOptions::default(), |scene, input| {
 //!     let mut t = scene.world.get::<&mut Transform>(ball).unwrap();
 //!     if input.held(Key::Left) {
-//!         t.translation.x -= 2.0 * input.dt;
+//!         t.translation.x -= 2.0 * input.dt as f64;
 //!     }
 //!     if input.held(Key::Right) {
-//!         t.translation.x += 2.0 * input.dt;
+//!         t.translation.x += 2.0 * input.dt as f64;
 //!     }
 //!     if input.pressed(Key::Char('q')) { Control::Exit } else { Control::Continue }
 //! })

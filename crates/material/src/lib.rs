@@ -24,8 +24,8 @@ pub mod shapes;
 
 pub use encode::Encoder;
 pub use frame::{
-    Camera, CameraError, Draw, Encoding, Extras, Frame, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, Mesh, MeshError, Output,
-    OutputError, Rendered, ShadingMode,
+    Camera, CameraError, Draw, Encoding, Extras, EyeSpace, Frame, MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE, Mesh, MeshError,
+    Output, OutputError, Rendered, ShadingMode,
 };
 pub use mapping::{MetallicRoughness, blinn_from_phong, blinn_shininess_from_roughness, phong_from_blinn};
 pub use material::{Material, MaterialError};

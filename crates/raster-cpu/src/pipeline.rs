@@ -17,8 +17,8 @@ use crate::tile::{BLOCK, Grid, Part, TileRect, TileScratch, kind, plan, slot};
 use crate::tri::LOCAL_BITS;
 use crate::vertex::{self, Vertices, Viewport};
 use crate::{RasterError, RenderStats, StageTimes};
-use lighting_math::{Lighting, SimdLevel};
-use material::{Camera, Encoder, Frame, Output, Rendered, ShadingMode};
+use lighting_math::{Light, Lighting, SimdLevel};
+use material::{Camera, Encoder, EyeSpace, Frame, Output, Rendered, ShadingMode};
 use rayon::prelude::*;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -40,7 +40,9 @@ pub(crate) struct Buffers {
     /// Setup chunks (the first `n_chunks` are this frame's).
     chunks: Vec<Chunk>,
     n_chunks: usize,
-    /// The frame's lighting.
+    /// The frame's lights in eye space.
+    eye_lights: Vec<Light>,
+    /// The frame's lighting (in eye space).
     lighting: Lighting,
     /// Per draw: the lights that may reach it (flat and Gouraud draws), and whether to use them.
     draw_lighting: Vec<(Lighting, bool)>,
@@ -71,8 +73,14 @@ fn ms_since(t: Instant) -> f64 {
 fn geometry(frame: &Frame, precision: Precision, buf: &mut Buffers, stats: &mut RenderStats) {
     let t0 = Instant::now();
     let (w, h) = (frame.output.width, frame.output.height);
-    buf.lighting.set(&frame.lights, frame.lighting, frame.camera.lighting_eye());
-    let view_proj = frame.camera.view_projection(frame.output.aspect());
+    // Everything from here on is in eye space (see material::EyeSpace): far from the world
+    // origin the picture stays the one at the origin.
+    let space = EyeSpace::of(&frame.camera);
+    let camera = space.camera(&frame.camera);
+    buf.eye_lights.clear();
+    buf.eye_lights.extend(frame.lights.iter().map(|l| space.light(l)));
+    buf.lighting.set(&buf.eye_lights, frame.lighting, camera.lighting_eye());
+    let view_proj = camera.view_projection(frame.output.aspect());
     // Draw infos, validity and vertex bases.
     buf.infos.clear();
     let mut total = 0usize;
@@ -92,7 +100,7 @@ fn geometry(frame: &Frame, precision: Precision, buf: &mut Buffers, stats: &mut 
         }
     }
     let level = precision.simd_level();
-    vertex::transform_all(level, &frame.draws, &buf.infos, view_proj, total, &mut buf.verts);
+    vertex::transform_all(level, &frame.draws, &buf.infos, (view_proj, space), total, &mut buf.verts);
     let volume = ClipVolume { guard_x: 1.0 + 2.0 * GUARD_BAND / w as f64, guard_y: 1.0 + 2.0 * GUARD_BAND / h as f64 };
     let viewport = Viewport { width: w as f64, height: h as f64, volume };
     vertex::project_all(level, &frame.draws, &buf.infos, &viewport, &mut buf.verts);

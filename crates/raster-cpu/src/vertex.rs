@@ -13,7 +13,7 @@ use crate::simd::{LANES, multiversion};
 use crate::tri::SUBPIXEL;
 use glam::{DVec3, DVec4, Mat3, Mat4, Vec3};
 use lighting_math::{BatchInput, Lighting, SimdLevel};
-use material::Draw;
+use material::{Draw, EyeSpace};
 use rayon::prelude::*;
 
 /// Vertices per parallel job.
@@ -163,7 +163,7 @@ pub(crate) fn transform_all(
     level: SimdLevel,
     draws: &[Draw],
     infos: &[DrawInfo],
-    view_proj: Mat4,
+    (view_proj, space): (Mat4, EyeSpace),
     total: usize,
     out: &mut Vertices,
 ) {
@@ -174,7 +174,8 @@ pub(crate) fn transform_all(
         let draw = &draws[info.index as usize];
         let mesh = &*draw.mesh;
         let range = info.base as usize..info.base as usize + mesh.positions.len();
-        let m = Mats { clip: view_proj * draw.transform, world: draw.transform, normal: draw.normal_matrix() };
+        let world = space.transform(draw.transform);
+        let m = Mats { clip: view_proj * world, world, normal: draw.normal_matrix() };
         out.clip[range.clone()]
             .par_chunks_mut(CHUNK)
             .zip(out.world[range.clone()].par_chunks_mut(CHUNK))

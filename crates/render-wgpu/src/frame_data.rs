@@ -5,7 +5,8 @@ use crate::layouts::{Layouts, PipelineKey};
 use crate::meshes::{MeshCache, check_storage};
 use crate::raw::{DrawRaw, FrameRaw, LIGHT_RAW_SIZE, LightRaw, OutputMode, ShadingRaw, to_raw};
 use crate::targets::align_up;
-use material::{Frame, ShadingMode};
+use lighting_math::Light;
+use material::{EyeSpace, Frame, ShadingMode};
 
 /// One draw call of a frame.
 #[derive(Debug)]
@@ -141,14 +142,17 @@ impl FrameData {
         frame: &Frame,
         mode: OutputMode,
     ) -> Result<(), GpuError> {
-        let lights: Vec<LightRaw> = to_raw(&frame.lights);
+        // In eye space, as every position the shaders see (material::EyeSpace).
+        let space = EyeSpace::of(&frame.camera);
+        let eye_lights: Vec<Light> = frame.lights.iter().map(|l| space.light(l)).collect();
+        let lights: Vec<LightRaw> = to_raw(&eye_lights);
         let count = u32::try_from(lights.len()).map_err(|_| GpuError::LimitExceeded {
             what: "lights",
             needed: lights.len() as u64,
             allowed: u32::MAX.into(),
         })?;
         self.write_lights(device, queue, layouts, &lights)?;
-        let shading = ShadingRaw::new(&frame.lighting, &frame.camera.lighting_eye(), count);
+        let shading = ShadingRaw::new(&frame.lighting, &space.camera(&frame.camera).lighting_eye(), count);
         let raw = FrameRaw { shading, output_mode: mode as u32, pad: [0; 3] };
         queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&raw));
         Ok(())
@@ -196,7 +200,8 @@ impl FrameData {
         frame: &Frame,
         format: wgpu::TextureFormat,
     ) -> Result<Vec<DrawCall>, GpuError> {
-        let view_proj = frame.camera.view_projection(frame.output.aspect());
+        let space = EyeSpace::of(&frame.camera);
+        let view_proj = space.camera(&frame.camera).view_projection(frame.output.aspect());
         let mut bytes = Vec::new();
         let mut calls = Vec::new();
         let mut flat_triangles = 0u64;
@@ -223,7 +228,7 @@ impl FrameData {
                 vertex_count: buffers.vertex_count,
                 flat_groups: (0, 0),
             };
-            let mut raw = DrawRaw::new(draw, view_proj);
+            let mut raw = DrawRaw::new(draw, space.transform(draw.transform), view_proj);
             raw.triangle_count = call.vertex_count / 3;
             if draw.shading == ShadingMode::Flat {
                 let triangles = u64::from(raw.triangle_count);

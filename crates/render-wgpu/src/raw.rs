@@ -226,9 +226,9 @@ pub struct FrameRaw {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct DrawRaw {
-    /// `view_projection · transform`, computed on the CPU as raster-cpu does.
+    /// `view_projection · model` (both in eye space), computed on the CPU as raster-cpu does.
     pub model_to_clip: [[f32; 4]; 4],
-    /// Model to world.
+    /// Model to eye space (world space moved to the eye).
     pub model: [[f32; 4]; 4],
     /// The normal matrix, one column per row (w unused).
     pub normal: [[f32; 4]; 3],
@@ -251,14 +251,15 @@ pub struct DrawRaw {
 }
 
 impl DrawRaw {
-    /// The uniform of `draw` seen through `view_proj` (`flat_base` and `triangle_count` zero).
-    pub fn new(draw: &Draw, view_proj: Mat4) -> DrawRaw {
+    /// The uniform of `draw`, placed by `model` (its transform in eye space), seen through
+    /// `view_proj` (`flat_base` and `triangle_count` zero).
+    pub fn new(draw: &Draw, model: Mat4, view_proj: Mat4) -> DrawRaw {
         let s: &Surface = draw.material.surface();
         let nm = draw.normal_matrix();
         let col = |v: Vec3| [v.x, v.y, v.z, 0.0];
         DrawRaw {
-            model_to_clip: (view_proj * draw.transform).to_cols_array_2d(),
-            model: draw.transform.to_cols_array_2d(),
+            model_to_clip: (view_proj * model).to_cols_array_2d(),
+            model: model.to_cols_array_2d(),
             normal: [col(nm.x_axis), col(nm.y_axis), col(nm.z_axis)],
             ambient: s.ambient.to_array(),
             shininess: s.shininess.max(0.0),

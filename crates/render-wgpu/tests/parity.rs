@@ -44,6 +44,7 @@ fn base(eye: Vec3, lights: Vec<Light>, draws: Vec<Draw>) -> Frame {
         cull_back_faces: false,
         lights,
         draws,
+        origin: Default::default(),
     }
 }
 

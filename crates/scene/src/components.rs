@@ -6,7 +6,7 @@
 //! local [`Transform`] and a [`Parent`]; [`crate::propagate_transforms`] turns those into a
 //! [`GlobalTransform`] (model to world space) that every other system reads.
 
-use glam::{Mat4, Quat, Vec3};
+use glam::{DMat4, DVec3, Quat, Vec3};
 use hecs::{Entity, World};
 use lighting_math::Light;
 use material::{Mesh, MeshError, ShadingMode};
@@ -16,10 +16,14 @@ use crate::bounds::Aabb;
 
 /// A local transform: translation, rotation and scale, composed as `T·R·S` (a point maps as
 /// `T·R·S·p`), relative to the [`Parent`] if there is one, else to the world.
+///
+/// The translation is `f64`, and transforms compose in `f64` down to the [`GlobalTransform`]; the
+/// lighting system then moves everything to the camera's eye (still in `f64`) before anything
+/// becomes `f32`, so that a scene 10⁷ units from the origin renders as it does at the origin.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Transform {
-    /// Translation.
-    pub translation: Vec3,
+    /// Translation (`f64`: far from the origin an `f32` is only good to a unit at 10⁷).
+    pub translation: DVec3,
     /// Rotation (a unit quaternion).
     pub rotation: Quat,
     /// Per-axis scale.
@@ -34,11 +38,11 @@ impl Default for Transform {
 
 impl Transform {
     /// No translation, rotation or scale.
-    pub const IDENTITY: Transform = Transform { translation: Vec3::ZERO, rotation: Quat::IDENTITY, scale: Vec3::ONE };
+    pub const IDENTITY: Transform = Transform { translation: DVec3::ZERO, rotation: Quat::IDENTITY, scale: Vec3::ONE };
 
-    /// A translation only.
-    pub fn from_translation(translation: Vec3) -> Transform {
-        Transform { translation, ..Transform::IDENTITY }
+    /// A translation only (a `Vec3` or a `DVec3`).
+    pub fn from_translation(translation: impl Into<DVec3>) -> Transform {
+        Transform { translation: translation.into(), ..Transform::IDENTITY }
     }
 
     /// The same transform with another rotation.
@@ -51,9 +55,9 @@ impl Transform {
         Transform { scale, ..self }
     }
 
-    /// The matrix `T·R·S`.
-    pub fn matrix(&self) -> Mat4 {
-        Mat4::from_scale_rotation_translation(self.scale, self.rotation, self.translation)
+    /// The matrix `T·R·S`, in `f64`.
+    pub fn matrix(&self) -> DMat4 {
+        DMat4::from_scale_rotation_translation(self.scale.as_dvec3(), self.rotation.as_dquat(), self.translation)
     }
 }
 
@@ -108,9 +112,9 @@ pub fn set_parent(world: &mut World, child: Entity, parent: Entity) -> Result<()
     world.insert_one(child, Parent(parent)).map_err(|_| HierarchyError::NoSuchEntity(child))
 }
 
-/// Model to world space, written by [`crate::propagate_transforms`].
+/// Model to world space, in `f64`, written by [`crate::propagate_transforms`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct GlobalTransform(pub Mat4);
+pub struct GlobalTransform(pub DMat4);
 
 /// A shared mesh with its model-space bounding box and its validity, computed once (the mesh
 /// behind the `Arc` cannot change).

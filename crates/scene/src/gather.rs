@@ -1,9 +1,14 @@
-//! The lighting system: lights (in world space) and visible draws → a [`Frame`].
+//! The lighting system: lights and visible draws → a [`Frame`], in eye space.
+//!
+//! Global transforms are `f64`; the frame is gathered relative to the camera's eye (the eye at
+//! the frame's origin, [`Frame::origin`] its world position), every translation and light
+//! position less the eye in `f64`, so that nothing far from the world origin is rounded to `f32`
+//! before it is near the eye (see [`material::EyeSpace`]).
 
-use glam::{Mat4, Vec3};
+use glam::{DMat4, DVec3, Mat4, Vec3};
 use hecs::{Entity, World};
 use lighting_math::{Light, LightKind, LightingOptions};
-use material::{Camera, Draw, Frame, Material, Output, ShadingMode};
+use material::{Camera, Draw, EyeSpace, Frame, Material, Output, ShadingMode};
 
 use crate::bounds::{Aabb, Frustum};
 use crate::components::{
@@ -55,36 +60,47 @@ impl Notes<'_> {
 
 /// The model-to-world matrix of an entity, or `None` when it has a transform or parent that
 /// [`crate::propagate_transforms`] could not resolve (or has not been run for).
-fn world_matrix(world: &World, e: Entity) -> Option<Mat4> {
+fn world_matrix(world: &World, e: Entity) -> Option<DMat4> {
     if let Ok(g) = world.get::<&GlobalTransform>(e) {
         return Some(g.0);
     }
     let placed = world.satisfies::<&Transform>(e) || world.satisfies::<&Parent>(e);
-    (!placed).then_some(Mat4::IDENTITY)
+    (!placed).then_some(DMat4::IDENTITY)
 }
 
 /// The camera: the one marked [`ActiveCamera`], else the one with the lowest entity id, and the
 /// [`FramingCamera`] only when there is no other; its eye, target and up are transformed by its
-/// global transform.
-fn gather_camera(world: &World) -> (Camera, Option<Entity>) {
+/// global transform. Returned in eye space (its eye at the origin), with the eye's world
+/// position in `f64`.
+fn gather_camera(world: &World) -> (Camera, DVec3, Option<Entity>) {
     let mut q = world.query::<(Entity, &Camera, Option<&ActiveCamera>, Option<&FramingCamera>)>();
     let best = q.iter().min_by_key(|(e, _, active, framing)| (framing.is_some(), active.is_none(), e.id()));
-    let Some((e, cam)) = best.map(|(e, c, ..)| (e, *c)) else { return (Camera::default(), None) };
+    let Some((e, cam)) = best.map(|(e, c, ..)| (e, *c)) else {
+        let cam = Camera::default();
+        return (EyeSpace::of(&cam).camera(&cam), cam.eye.as_dvec3(), None);
+    };
     drop(q);
-    let Some(m) = world_matrix(world, e) else { return (cam, Some(e)) };
-    let up = m.transform_vector3(cam.up).try_normalize().unwrap_or(cam.up);
-    (Camera { eye: m.transform_point3(cam.eye), target: m.transform_point3(cam.target), up, ..cam }, Some(e))
+    let m = world_matrix(world, e).unwrap_or(DMat4::IDENTITY);
+    let up = m.transform_vector3(cam.up.as_dvec3()).as_vec3().try_normalize().unwrap_or(cam.up);
+    let eye = m.transform_point3(cam.eye.as_dvec3());
+    let target = (m.transform_point3(cam.target.as_dvec3()) - eye).as_vec3();
+    (Camera { eye: Vec3::ZERO, target, up, ..cam }, eye, Some(e))
 }
 
 /// A light's geometry mapped to world space by `m`.
 pub fn light_to_world(light: &Light, m: Mat4) -> Light {
-    let dir = |d: Vec3| m.transform_vector3(d).normalize_or_zero();
+    light_to_eye(light, m.as_dmat4(), &EyeSpace { origin: DVec3::ZERO })
+}
+
+/// A light's geometry mapped by `m` (model to world, `f64`) into `space`, positions rounded to
+/// `f32` once.
+fn light_to_eye(light: &Light, m: DMat4, space: &EyeSpace) -> Light {
+    let dir = |d: Vec3| m.transform_vector3(d.as_dvec3()).as_vec3().normalize_or_zero();
+    let at = |p: Vec3| (m.transform_point3(p.as_dvec3()) - space.origin).as_vec3();
     let kind = match light.kind {
-        LightKind::Point { position, attenuation } => {
-            LightKind::Point { position: m.transform_point3(position), attenuation }
-        }
+        LightKind::Point { position, attenuation } => LightKind::Point { position: at(position), attenuation },
         LightKind::Spot { position, direction, attenuation, cone } => {
-            LightKind::Spot { position: m.transform_point3(position), direction: dir(direction), attenuation, cone }
+            LightKind::Spot { position: at(position), direction: dir(direction), attenuation, cone }
         }
         LightKind::Directional { direction } => LightKind::Directional { direction: dir(direction) },
         LightKind::Ambient => LightKind::Ambient,
@@ -97,7 +113,12 @@ struct Visible {
     bounds: Aabb,
 }
 
-fn gather_draws(world: &World, settings: &FrameSettings, frustum: &Frustum, notes: &mut Notes) -> Vec<Visible> {
+fn gather_draws(
+    world: &World,
+    settings: &FrameSettings,
+    (frustum, space): (&Frustum, &EyeSpace),
+    notes: &mut Notes,
+) -> Vec<Visible> {
     let mut query = world.query::<(Entity, &MeshHandle, Option<&Material>, Option<&Shading>)>();
     let mut items: Vec<_> = query.iter().collect();
     items.sort_by_key(|(e, ..)| e.id());
@@ -107,6 +128,7 @@ fn gather_draws(world: &World, settings: &FrameSettings, frustum: &Frustum, note
             notes.skip(world, e, List::Invalid, || "on a parent cycle (no global transform)".into());
             continue;
         };
+        let m = space.transform_f64(m);
         if let Err(err) = handle.validity() {
             notes.skip(world, e, List::Invalid, || format!("invalid mesh: {err}"));
             continue;
@@ -130,7 +152,7 @@ fn gather_draws(world: &World, settings: &FrameSettings, frustum: &Frustum, note
     visible
 }
 
-fn gather_lights(world: &World, visible: &[Visible], notes: &mut Notes) -> Vec<Light> {
+fn gather_lights(world: &World, visible: &[Visible], space: &EyeSpace, notes: &mut Notes) -> Vec<Light> {
     let mut query = world.query::<(Entity, &LightSource)>();
     let mut items: Vec<_> = query.iter().collect();
     items.sort_by_key(|(e, _)| e.id());
@@ -140,7 +162,7 @@ fn gather_lights(world: &World, visible: &[Visible], notes: &mut Notes) -> Vec<L
             notes.skip(world, e, List::Invalid, || "on a parent cycle (no global transform)".into());
             continue;
         };
-        let light = light_to_world(&source.0, m);
+        let light = light_to_eye(&source.0, m, space);
         if let Err(err) = light.validate() {
             notes.skip(world, e, List::Invalid, || format!("invalid light in world space: {err}"));
             continue;
@@ -179,10 +201,11 @@ pub fn gather_frame_report(world: &World, settings: &FrameSettings) -> (Frame, G
 }
 
 fn gather(world: &World, settings: &FrameSettings, mut notes: Notes) -> (Frame, Option<Entity>) {
-    let (camera, cam_entity) = gather_camera(world);
+    let (camera, origin, cam_entity) = gather_camera(world);
+    let space = EyeSpace { origin };
     let frustum = Frustum::from_view_projection(camera.view_projection(settings.output.aspect()));
-    let visible = gather_draws(world, settings, &frustum, &mut notes);
-    let lights = gather_lights(world, &visible, &mut notes);
+    let visible = gather_draws(world, settings, (&frustum, &space), &mut notes);
+    let lights = gather_lights(world, &visible, &space, &mut notes);
     let draws: Vec<Draw> = visible.into_iter().map(|v| v.draw).collect();
     let frame = Frame {
         camera,
@@ -191,6 +214,7 @@ fn gather(world: &World, settings: &FrameSettings, mut notes: Notes) -> (Frame, 
         cull_back_faces: settings.cull_back_faces,
         lights,
         draws,
+        origin,
     };
     (frame, cam_entity)
 }

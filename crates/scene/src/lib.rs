@@ -37,11 +37,13 @@
 //!
 //! let (frame, report) = build_frame_report(&mut world, &FrameSettings::default());
 //! assert_eq!(report.draws, 1);
-//! assert_eq!(frame.draws[0].transform.transform_point3(Vec3::ZERO), Vec3::new(1.0, 1.0, 0.0));
-//! assert_eq!(frame.lights[0].position(), Some(Vec3::new(1.0, 1.0, 2.0)));
+//! // The frame is in eye space: the eye at its origin, `frame.origin` the eye's world position.
+//! assert_eq!(frame.origin, glam::DVec3::new(1.0, 1.0, 5.0));
+//! assert_eq!(frame.draws[0].transform.transform_point3(Vec3::ZERO), Vec3::new(0.0, 0.0, -5.0));
+//! assert_eq!(frame.lights[0].position().map(|p| frame.world_point(p)), Some(Vec3::new(1.0, 1.0, 2.0)));
 //!
 //! // Change a component and gather again: move the parent; everything below it follows.
-//! world.get::<&mut Transform>(parent).unwrap().translation = Vec3::new(50.0, 0.0, 0.0);
+//! world.get::<&mut Transform>(parent).unwrap().translation = glam::DVec3::new(50.0, 0.0, 0.0);
 //! let (frame, report) = build_frame_report(&mut world, &FrameSettings::default());
 //! assert_eq!((report.draws, report.culled_draws.len()), (0, 1)); // now outside the frustum
 //! assert!(frame.lights.is_empty()); // and the light's range reaches no visible draw

@@ -1,6 +1,6 @@
 //! The transform system: local transforms and parents → global transforms.
 
-use glam::Mat4;
+use glam::DMat4;
 use hecs::{Entity, World};
 use std::collections::HashMap;
 
@@ -16,9 +16,9 @@ pub struct HierarchyReport {
 }
 
 enum State {
-    Pending(Mat4, Option<Entity>),
+    Pending(DMat4, Option<Entity>),
     Visiting,
-    Done(Mat4),
+    Done(DMat4),
     Cyclic,
 }
 
@@ -32,7 +32,7 @@ pub fn propagate_transforms(world: &mut World) -> HierarchyReport {
     let mut report = HierarchyReport::default();
     for (e, t, p) in world.query_mut::<(Entity, Option<&Transform>, Option<&Parent>)>() {
         if t.is_some() || p.is_some() {
-            let local = t.map_or(Mat4::IDENTITY, Transform::matrix);
+            let local = t.map_or(DMat4::IDENTITY, Transform::matrix);
             states.insert(e, State::Pending(local, p.map(Parent::entity)));
         }
     }
@@ -64,7 +64,7 @@ fn resolve(
     world: &World,
     states: &mut HashMap<Entity, State>,
     start: Entity,
-    path: &mut Vec<(Entity, Mat4)>,
+    path: &mut Vec<(Entity, DMat4)>,
     report: &mut HierarchyReport,
 ) {
     path.clear();
@@ -78,16 +78,16 @@ fn resolve(
                 states.insert(at, State::Visiting);
                 path.push((at, local));
                 match parent {
-                    None => break Some(Mat4::IDENTITY),
+                    None => break Some(DMat4::IDENTITY),
                     Some(p) if !world.contains(p) => {
                         report.dangling.push(at);
-                        break Some(Mat4::IDENTITY);
+                        break Some(DMat4::IDENTITY);
                     }
                     Some(p) => at = p,
                 }
             }
             // A parent without Transform or Parent: a root at the identity.
-            None => break Some(Mat4::IDENTITY),
+            None => break Some(DMat4::IDENTITY),
         }
     };
     let mut global = base;

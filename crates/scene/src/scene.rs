@@ -87,7 +87,9 @@ pub fn frame_bounds(bounds: Aabb, fov_y_deg: f32, aspect: f32) -> Camera {
 fn world_bounds(world: &mut World) -> Option<Aabb> {
     propagate_transforms(world);
     let mut q = world.query::<(&MeshHandle, Option<&GlobalTransform>)>();
-    q.iter().filter_map(|(h, g)| h.bounds()?.transformed(g.map_or(Mat4::IDENTITY, |g| g.0))).reduce(Aabb::union)
+    q.iter()
+        .filter_map(|(h, g)| h.bounds()?.transformed(g.map_or(Mat4::IDENTITY, |g| g.0.as_mat4())))
+        .reduce(Aabb::union)
 }
 
 /// Whether the world holds a camera other than the [`FramingCamera`].
@@ -314,7 +316,7 @@ impl Scene {
     /// The camera the next frame will use, after transform propagation, and its entity.
     pub fn camera(&mut self) -> (Camera, Option<hecs::Entity>) {
         let (frame, report) = self.frame_report();
-        (frame.camera, report.camera)
+        (frame.world_camera(), report.camera)
     }
 
     /// Runs the systems and gathers the frame ([`build_frame`]).

@@ -37,7 +37,7 @@ fn a_camera_spawned_after_set_size_wins_over_the_framing_camera() {
     let e = scene.world.spawn((away,));
     let (frame, report) = scene.frame_report();
     assert_eq!(report.camera, Some(e));
-    assert_eq!((frame.camera.eye, frame.camera.target), (away.eye, away.target));
+    assert_eq!((frame.world_camera().eye, frame.world_camera().target), (away.eye, away.target));
     assert_eq!(report.draws, 0, "the triangle is behind the camera: culled");
     // A later resize neither spawns a framing camera nor takes the view back.
     scene.set_size(64, 48);

@@ -15,7 +15,7 @@ fn load(name: &str) -> GltfAsset {
 
 /// Every primitive's world-space positions (node transforms applied), in node order.
 fn world_positions(asset: &GltfAsset) -> Vec<Vec<Vec3>> {
-    let globals = asset.global_matrices();
+    let globals = asset.global_matrices().into_iter().map(|g| g.as_mat4());
     let mut out = Vec::new();
     for (n, g) in asset.nodes.iter().zip(globals) {
         for p in &n.primitives {
@@ -63,7 +63,7 @@ fn matrix_nodes_and_hierarchies_compose() {
     // Box: the root's matrix turns Z-up into Y-up: model +Z becomes world +Y, +Y becomes −Z.
     let a = load("khronos/Box.gltf");
     assert_eq!(a.nodes[1].parent, Some(0));
-    let g = a.global_matrices()[1];
+    let g = a.global_matrices()[1].as_mat4();
     assert!(close(g.transform_vector3(Vec3::Z), Vec3::Y) && close(g.transform_vector3(Vec3::Y), Vec3::NEG_Z));
     // The generated primitives file: root matrix = translate (10, 0, 0) · scale 2; child
     // "strip and fan" translated by (0, 1, 0) in root space.
@@ -167,9 +167,9 @@ fn perspective_cameras_load_and_orthographic_ones_are_reported() {
     assert!(a.report.ignored.iter().any(|s| s.contains("orthographic")));
     let mut scene = Scene::load(&model("khronos/Cameras.gltf")).unwrap();
     assert_eq!(scene.report.camera, scene::CameraSource::Gltf);
-    let frame = scene.frame();
-    assert!(close(frame.camera.eye, Vec3::new(0.5, 0.5, 3.0)));
-    assert!(close((frame.camera.target - frame.camera.eye).normalize(), Vec3::NEG_Z));
+    let cam = scene.frame().world_camera();
+    assert!(close(cam.eye, Vec3::new(0.5, 0.5, 3.0)));
+    assert!(close((cam.target - cam.eye).normalize(), Vec3::NEG_Z));
 }
 
 #[test]
@@ -194,10 +194,14 @@ fn khr_lights_are_placed_in_world_space_by_their_nodes() {
     assert!(!scene.report.default_lights_added);
     let (frame, report) = scene.frame_report();
     assert_eq!(report.lights.total(), 4, "{report}");
-    let pos: Vec<_> = frame.lights.iter().map(|l| l.position()).collect();
+    // The frame is in eye space: its points are world points less the eye.
+    let pos: Vec<_> = frame.lights.iter().map(|l| l.position().map(|p| frame.world_point(p))).collect();
     assert!(close(pos[0].unwrap(), Vec3::new(2.0, 3.0, 2.0)));
     let LightKind::Spot { position, direction, .. } = frame.lights[2].kind else { panic!() };
-    assert!(close(position, Vec3::new(0.0, 4.0, 0.0)) && close(direction, Vec3::NEG_Y), "{direction}");
+    assert!(
+        close(frame.world_point(position), Vec3::new(0.0, 4.0, 0.0)) && close(direction, Vec3::NEG_Y),
+        "{direction}"
+    );
     let LightKind::Directional { direction } = frame.lights[3].kind else { panic!() };
     let s = 0.5f32.sqrt();
     assert!(close(direction, Vec3::new(0.0, -s, -s)), "{direction}");
@@ -212,16 +216,16 @@ fn a_model_without_lights_gets_default_lights_and_a_framing_camera() {
     assert_eq!((report.draws, report.culled_draws.len()), (1, 0));
     assert_eq!(report.lights.directional + report.lights.ambient, 2);
     // The whole unit sphere is inside the view: every corner of its box projects inside NDC.
-    let vp = frame.camera.view_projection(frame.output.aspect());
+    let vp = frame.world_camera().view_projection(frame.output.aspect());
     for c in (scene::Aabb { min: Vec3::splat(-1.0), max: Vec3::ONE }).corners() {
         let p = vp.project_point3(c);
         assert!(p.x.abs() <= 1.0 && p.y.abs() <= 1.0 && (0.0..=1.0).contains(&p.z), "{c} → {p}");
     }
     // A tall image re-frames farther away: the narrow horizontal field of view limits it.
-    let before = frame.camera.eye.length();
+    let before = frame.world_camera().eye.length();
     scene.set_size(400, 1600);
-    let tall = scene.frame();
-    assert!(tall.camera.eye.length() > 1.5 * before, "{} vs {before}", tall.camera.eye.length());
+    let tall = scene.frame().world_camera();
+    assert!(tall.eye.length() > 1.5 * before, "{} vs {before}", tall.eye.length());
 }
 
 #[test]
@@ -285,7 +289,7 @@ fn a_node_chain_100_000_deep_loads_and_gathers_in_linear_time() {
     let (frame, report) = s.frame_report();
     assert_eq!(report.draws, 1);
     // 99 999 translations of 10⁻⁵ along z.
-    let z = frame.draws[0].transform.w_axis.z;
+    let z = frame.world_point(frame.draws[0].transform.w_axis.truncate()).z;
     assert!((z - 0.99999).abs() < 1e-3, "{z}");
     assert!(t0.elapsed().as_secs() < 30, "took {:?}", t0.elapsed());
 }

@@ -241,15 +241,18 @@ fn object_transform_fields() {
     assert_eq!(o.mesh, PathBuf::from("/scenes/../models/a.gltf"), "relative to the scene file");
     assert_eq!(
         (o.transform.translation, o.transform.rotation, o.transform.scale),
-        (Vec3::ZERO, Quat::IDENTITY, Vec3::ONE)
+        (glam::DVec3::ZERO, Quat::IDENTITY, Vec3::ONE)
     );
     assert_eq!((o.shading, o.material), (None, None));
     let s = parse("[[object]]\nmesh = \"a.glb\"\ntranslation = [1, 2, 3]\nscale = 2\nshading = \"flat\"");
     let o = &s.objects[0];
     assert_eq!(
         (o.transform.translation, o.transform.scale, o.shading),
-        (Vec3::new(1.0, 2.0, 3.0), Vec3::splat(2.0), Some(ShadingMode::Flat))
+        (glam::DVec3::new(1.0, 2.0, 3.0), Vec3::splat(2.0), Some(ShadingMode::Flat))
     );
+    // Translations are kept in f64: far from the origin, a fraction of a unit survives.
+    let s = parse("[[object]]\nmesh = \"a.glb\"\ntranslation = [10000000.25, 0, -10000000.5]");
+    assert_eq!(s.objects[0].transform.translation, glam::DVec3::new(10_000_000.25, 0.0, -10_000_000.5));
     let s = parse("[[object]]\nmesh = \"a.glb\"\nscale = [1, -2, 3]\nrotation = [0, 0, 0.7071068, 0.7071068]");
     assert_eq!(s.objects[0].transform.scale, Vec3::new(1.0, -2.0, 3.0));
     assert!(close(s.objects[0].transform.rotation * Vec3::X, Vec3::Y));
@@ -349,7 +352,8 @@ fn objects_are_placed_after_node_transforms_and_gltf_lights_join_the_scene() {
     // primitives.gltf's first vertex is at (10, 2, 0) in the asset; the object's R·S maps it to
     // (−1, 5, 0)·… : Rz(90°)·0.5·(10, 2, 0) = (−1, 5, 0), then T.
     let d = &frame.draws[0];
-    assert!(close(d.transform.transform_point3(d.mesh.positions[0]), Vec3::new(-1.0, 5.0, -1.0)));
+    // (The frame is in eye space: world_point adds the eye back.)
+    assert!(close(frame.world_point(d.transform.transform_point3(d.mesh.positions[0])), Vec3::new(-1.0, 5.0, -1.0)));
     assert_eq!((d.material, d.shading), (Material::preset("jade").unwrap(), ShadingMode::Flat));
     // lights.gltf's four lights join the scene's one, moved by the object's transform; the
     // second object (at x = 100) is out of view, so its draws are culled and its ranged key
@@ -359,7 +363,8 @@ fn objects_are_placed_after_node_transforms_and_gltf_lights_join_the_scene() {
     assert!(report.dropped_lights[0].name.ends_with("key light"));
     assert_eq!(report.lights.total(), 4, "{report}");
     let fill = frame.lights.iter().find(|l| matches!(l.kind, LightKind::Point { .. })).unwrap();
-    assert!(close(fill.position().unwrap(), Vec3::new(97.0, 2.0, 1.0)), "{:?}", fill.position());
+    let at = frame.world_point(fill.position().unwrap());
+    assert!(close(at, Vec3::new(97.0, 2.0, 1.0)), "{at}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

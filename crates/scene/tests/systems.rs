@@ -41,13 +41,13 @@ fn global_transforms_compose_down_a_hierarchy() {
     set_parent(&mut w, c, b).unwrap();
     let report = propagate_transforms(&mut w);
     assert_eq!(report, HierarchyReport::default());
-    let g = |w: &World, e| w.get::<&GlobalTransform>(e).unwrap().0;
+    let g = |w: &World, e| w.get::<&GlobalTransform>(e).unwrap().0.as_mat4();
     // a: at (1,0,0), rotated 90° about Z: its +X is world +Y.
     assert!(close(g(&w, b).transform_point3(Vec3::ZERO), Vec3::new(1.0, 1.0, 0.0)));
     // c is 1 unit along b's +X, which is scaled by 2 and rotated: world +2Y from b.
     assert!(close(g(&w, c).transform_point3(Vec3::ZERO), Vec3::new(1.0, 3.0, 0.0)));
     // Moving the root moves every descendant on the next propagation.
-    w.get::<&mut Transform>(a).unwrap().translation = Vec3::new(5.0, 0.0, 0.0);
+    w.get::<&mut Transform>(a).unwrap().translation = glam::DVec3::new(5.0, 0.0, 0.0);
     propagate_transforms(&mut w);
     assert!(close(g(&w, c).transform_point3(Vec3::ZERO), Vec3::new(5.0, 3.0, 0.0)));
 }
@@ -99,10 +99,12 @@ fn draws_carry_world_transform_material_and_shading() {
     let settings = FrameSettings { shading: ShadingMode::Gouraud, ..Default::default() };
     let (frame, report) = build_frame_report(&mut w, &settings);
     assert_eq!((report.draws, report.triangles), (2, 2));
-    assert_eq!(frame.draws[0].transform, Mat4::from_translation(Vec3::new(0.5, 0.0, 0.0)));
+    // The frame is in eye space: the camera's eye (0, 0, 5) at its origin.
+    assert_eq!(frame.origin, glam::DVec3::new(0.0, 0.0, 5.0));
+    assert_eq!(frame.draws[0].transform, Mat4::from_translation(Vec3::new(0.5, 0.0, -5.0)));
     assert_eq!((frame.draws[0].material, frame.draws[0].shading), (jade, ShadingMode::Flat));
     assert_eq!((frame.draws[1].material, frame.draws[1].shading), (Material::default(), ShadingMode::Gouraud));
-    assert_eq!(frame.camera, Camera::default());
+    assert_eq!(frame.world_camera(), Camera::default());
     assert!(w.get::<&GlobalTransform>(a).is_ok());
 }
 
@@ -152,6 +154,7 @@ fn lights_are_transformed_to_world_space() {
     assert_eq!(report.lights, LightCounts { point: 0, spot: 1, directional: 1, ambient: 1 });
     let LightKind::Spot { position, direction, attenuation, cone } = frame.lights[0].kind else { panic!() };
     // Rotating −90° about X maps local +Z to world +Y and −Z to −Y.
+    let position = frame.world_point(position);
     assert!(close(position, Vec3::new(0.0, 3.0, 0.0)), "{position}");
     assert!(close(direction, Vec3::NEG_Y), "{direction}");
     assert_eq!(cone, Cone::Smooth { inner_deg: 10.0, outer_deg: 20.0 });
@@ -212,12 +215,11 @@ fn the_active_camera_wins_and_cameras_follow_their_transform() {
     set_parent(&mut w, cam, rig).unwrap();
     let (frame, report) = build_frame_report(&mut w, &FrameSettings::default());
     assert_eq!(report.camera, Some(cam));
-    assert!(
-        close(frame.camera.eye, Vec3::new(10.0, 0.0, 5.0)) && close(frame.camera.target, Vec3::new(10.0, 0.0, 0.0))
-    );
+    let c = frame.world_camera();
+    assert!(close(c.eye, Vec3::new(10.0, 0.0, 5.0)) && close(c.target, Vec3::new(10.0, 0.0, 0.0)));
     // Without any camera: the default one, reported as None.
     let (frame, report) = build_frame_report(&mut World::new(), &FrameSettings::default());
-    assert_eq!((frame.camera, report.camera), (Camera::default(), None));
+    assert_eq!((frame.world_camera(), report.camera), (Camera::default(), None));
 }
 
 #[test]

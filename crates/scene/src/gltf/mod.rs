@@ -24,7 +24,7 @@ pub mod light;
 pub mod primitive;
 pub mod uri;
 
-use glam::{Mat4, Quat, Vec3};
+use glam::{DMat4, Mat4, Quat, Vec3};
 use gltf::Document;
 use lighting_math::Light;
 use material::{Camera, Material, MetallicRoughness};
@@ -87,10 +87,10 @@ pub struct GltfAsset {
 
 impl GltfAsset {
     /// The model-to-asset matrix of every node (the product of the transforms up to the root).
-    pub fn global_matrices(&self) -> Vec<Mat4> {
-        let mut out: Vec<Mat4> = Vec::with_capacity(self.nodes.len());
+    pub fn global_matrices(&self) -> Vec<DMat4> {
+        let mut out: Vec<DMat4> = Vec::with_capacity(self.nodes.len());
         for n in &self.nodes {
-            let parent = n.parent.and_then(|p| out.get(p).copied()).unwrap_or(Mat4::IDENTITY);
+            let parent = n.parent.and_then(|p| out.get(p).copied()).unwrap_or(DMat4::IDENTITY);
             out.push(parent * n.transform.matrix());
         }
         out
@@ -102,7 +102,9 @@ impl GltfAsset {
         self.nodes
             .iter()
             .zip(globals)
-            .flat_map(|(n, g)| n.primitives.iter().filter_map(move |p| p.mesh.bounds()?.transformed(root * g)))
+            .flat_map(|(n, g)| {
+                n.primitives.iter().filter_map(move |p| p.mesh.bounds()?.transformed(root * g.as_mat4()))
+            })
             .reduce(Aabb::union)
     }
 
@@ -289,7 +291,7 @@ fn load_buffers(doc: &Document, blob: Option<&[u8]>, dir: &Path, limits: &Limits
 fn node_transform(node: &gltf::Node) -> Result<Transform, String> {
     let t = match node.transform() {
         gltf::scene::Transform::Decomposed { translation, rotation, scale } => Transform {
-            translation: Vec3::from(translation),
+            translation: Vec3::from(translation).as_dvec3(),
             rotation: Quat::from_array(rotation).normalize(),
             scale: Vec3::from(scale),
         },
@@ -299,11 +301,15 @@ fn node_transform(node: &gltf::Node) -> Result<Transform, String> {
                 return Err("matrix has non-finite values".into());
             }
             if m.determinant().abs() < 1e-20 {
-                Transform { translation: m.w_axis.truncate(), rotation: Quat::IDENTITY, scale: Vec3::ZERO }
+                Transform { translation: m.w_axis.truncate().as_dvec3(), rotation: Quat::IDENTITY, scale: Vec3::ZERO }
             } else {
                 let (scale, rotation, translation) = m.to_scale_rotation_translation();
-                let t = Transform { translation, rotation, scale };
-                if !t.matrix().abs_diff_eq(m, 1e-3 * m.abs().to_cols_array().iter().fold(1.0f32, |a, b| a.max(*b))) {
+                let t = Transform { translation: translation.as_dvec3(), rotation, scale };
+                if !t
+                    .matrix()
+                    .as_mat4()
+                    .abs_diff_eq(m, 1e-3 * m.abs().to_cols_array().iter().fold(1.0f32, |a, b| a.max(*b)))
+                {
                     return Err("matrix is not a translation·rotation·scale (glTF forbids shear)".into());
                 }
                 t

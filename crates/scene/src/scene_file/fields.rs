@@ -117,17 +117,21 @@ impl<'a> Fields<'a> {
         Some(v)
     }
 
-    fn number(&self, key: &str, v: &Value) -> Result<f32, LoadError> {
+    /// A number, finite also once rounded to `f32`, kept in `f64`.
+    fn number_f64(&self, key: &str, v: &Value) -> Result<f64, LoadError> {
         let x = match v {
             Value::Integer(i) => *i as f64,
             Value::Float(f) => *f,
             other => return Err(self.error(key, format!("expected a number, found {}", type_name(other)))),
         };
-        let f = x as f32;
-        if !f.is_finite() {
+        if !(x as f32).is_finite() {
             return Err(self.error(key, format!("{x} is not a finite number")));
         }
-        Ok(f)
+        Ok(x)
+    }
+
+    fn number(&self, key: &str, v: &Value) -> Result<f32, LoadError> {
+        self.number_f64(key, v).map(|x| x as f32)
     }
 
     /// A number (integer or float, finite).
@@ -140,6 +144,16 @@ impl<'a> Fields<'a> {
 
     /// An array of `N` numbers.
     pub fn array<const N: usize>(&mut self, key: &'a str) -> Result<Option<[f32; N]>, LoadError> {
+        Ok(self.array_f64::<N>(key)?.map(|a| a.map(|x| x as f32)))
+    }
+
+    /// A vector `[x, y, z]` kept in `f64` (a translation, exact far from the origin).
+    pub fn dvec3(&mut self, key: &'a str) -> Result<Option<glam::DVec3>, LoadError> {
+        Ok(self.array_f64::<3>(key)?.map(glam::DVec3::from))
+    }
+
+    /// An array of `N` numbers, in `f64`.
+    fn array_f64<const N: usize>(&mut self, key: &'a str) -> Result<Option<[f64; N]>, LoadError> {
         let Some(v) = self.get(key) else { return Ok(None) };
         let Value::Array(a) = v else {
             return Err(self.error(key, format!("expected an array of {N} numbers, found {}", type_name(v))));
@@ -149,7 +163,7 @@ impl<'a> Fields<'a> {
         }
         let mut out = [0.0; N];
         for (o, x) in out.iter_mut().zip(a) {
-            *o = self.number(key, x)?;
+            *o = self.number_f64(key, x)?;
         }
         Ok(Some(out))
     }

@@ -259,7 +259,7 @@ fn object(mut t: Fields, dir: &Path) -> Result<ObjectDesc, LoadError> {
     }
     let mesh = dir.join(mesh);
     let mesh_at = t.location("mesh");
-    let translation = t.vec3("translation")?.unwrap_or(Vec3::ZERO);
+    let translation = t.dvec3("translation")?.unwrap_or_default();
     let rotation = rotation(&mut t)?;
     let scale = t.number_or_vec3("scale")?.unwrap_or(Vec3::ONE);
     if scale.abs().min_element() == 0.0 {
