@@ -269,12 +269,16 @@ impl Lanes {
     }
 }
 
-/// `dst[j] = v0·b0[j] + v1·b1[j] + v2·b2[j]` in the lanes `m`.
+/// `dst[j] = v0 + b1[j]·(v1 − v0) + b2[j]·(v2 − v0)` in the lanes `m`: the barycentric blend in
+/// its difference form, which keeps an attribute equal at the three vertices exactly (a plane's
+/// coordinate, a constant colour), where `v0·b0 + v1·b1 + v2·b2` is off by the rounding of
+/// `b0 + b1 + b2` (an ulp that decides the sign of N·L for a light in the surface's plane).
 #[inline(always)]
 fn lerp_into(dst: &mut [f32], m: &Lanes, b: &[[f32; LANES]; 3], v: [f32; 3]) {
     let Ok(dst) = <&mut [f32; LANES]>::try_from(dst) else { return };
+    let (d1, d2) = (v[1] - v[0], v[2] - v[0]);
     for j in 0..LANES {
-        let x = v[0] * b[0][j] + v[1] * b[1][j] + v[2] * b[2][j];
+        let x = v[0] + b[1][j] * d1 + b[2][j] * d2;
         dst[j] = f32::from_bits((x.to_bits() & m.0[j]) | (dst[j].to_bits() & !m.0[j]));
     }
 }
@@ -500,7 +504,11 @@ fn reference_pixel(ctx: &ShadeCtx, id: u32, px: i64, py: i64) -> [f32; 3] {
     let w = [0, 1, 2].map(|k| e[k] as f64 * inv_w[k]);
     let sum = 1.0 / (w[0] + w[1] + w[2]);
     let b = w.map(|v| v * sum);
-    let lerp = |f: &dyn Fn(usize) -> DVec3| f(0) * b[0] + f(1) * b[1] + f(2) * b[2];
+    // The difference form, as the fast path's `lerp_into`: constant attributes stay exact.
+    let lerp = |f: &dyn Fn(usize) -> DVec3| {
+        let v0 = f(0);
+        v0 + (f(1) - v0) * b[1] + (f(2) - v0) * b[2]
+    };
     if tri.mode == ShadingMode::Gouraud {
         let c = lerp(&|k| {
             let v = tri.verts[k] as usize;

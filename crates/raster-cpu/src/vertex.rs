@@ -234,12 +234,14 @@ fn transform_lanes(_level: SimdLevel, p: &[Vec3], n: &[Vec3], m: &Mats, out: Out
                 world[r][k] = w[r] * x[k] + w[4 + r] * y[k] + w[8 + r] * z[k] + w[12 + r];
                 normal[r][k] = nm[r] * nx[k] + nm[3 + r] * ny[k] + nm[6 + r] * nz[k];
             }
-            // glam's `normalize_or_zero`: zero where 1/length is not finite and positive.
+            // glam's `normalize_or_zero`: zero where 1/length is not finite and positive. The
+            // zero is selected, not multiplied in: a NaN or ∞ component times 0 would stay NaN
+            // and poison every pixel interpolated from this vertex (render-wgpu selects too).
             let len2 = normal[0][k] * normal[0][k] + normal[1][k] * normal[1][k] + normal[2][k] * normal[2][k];
             let rcp = 1.0 / len2.sqrt();
-            let s = if rcp.is_finite() && rcp > 0.0 { rcp } else { 0.0 };
+            let ok = rcp.is_finite() && rcp > 0.0;
             for r in normal.iter_mut() {
-                r[k] *= s;
+                r[k] = if ok { r[k] * rcp } else { 0.0 };
             }
         }
         for k in 0..len {
