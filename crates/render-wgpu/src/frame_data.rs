@@ -13,6 +13,8 @@ use material::{EyeSpace, Frame, ShadingMode};
 pub(crate) struct DrawCall {
     pub key: PipelineKey,
     pub mesh: std::sync::Arc<material::Mesh>,
+    /// Which part of the mesh (see `meshes`): large meshes are drawn in several parts.
+    pub part: usize,
     /// The dynamic offset of the draw's uniform.
     pub offset: u32,
     pub vertex_count: u32,
@@ -219,27 +221,31 @@ impl FrameData {
                 depth_only: false,
                 format,
             };
-            let offset = bytes.len() as u64;
-            let too_many = |what, needed| GpuError::LimitExceeded { what, needed, allowed: u32::MAX.into() };
-            let mut call = DrawCall {
-                key,
-                mesh: draw.mesh.clone(),
-                offset: u32::try_from(offset).map_err(|_| too_many("draw uniforms (bytes)", offset))?,
-                vertex_count: buffers.vertex_count,
-                flat_groups: (0, 0),
-            };
-            let mut raw = DrawRaw::new(draw, space.transform(draw.transform), view_proj);
-            raw.triangle_count = call.vertex_count / 3;
-            if draw.shading == ShadingMode::Flat {
-                let triangles = u64::from(raw.triangle_count);
-                raw.flat_base = u32::try_from(flat_triangles)
-                    .map_err(|_| too_many("flat triangles per frame", flat_triangles + triangles))?;
-                flat_triangles += triangles;
-                call.flat_groups = dispatch_size(triangles, max_groups)?;
+            let model = space.transform(draw.transform);
+            for (part, piece) in buffers.parts.iter().enumerate() {
+                let offset = bytes.len() as u64;
+                let too_many = |what, needed| GpuError::LimitExceeded { what, needed, allowed: u32::MAX.into() };
+                let mut call = DrawCall {
+                    key,
+                    mesh: draw.mesh.clone(),
+                    part,
+                    offset: u32::try_from(offset).map_err(|_| too_many("draw uniforms (bytes)", offset))?,
+                    vertex_count: piece.vertex_count,
+                    flat_groups: (0, 0),
+                };
+                let mut raw = DrawRaw::new(draw, model, view_proj);
+                raw.triangle_count = call.vertex_count / 3;
+                if draw.shading == ShadingMode::Flat {
+                    let triangles = u64::from(raw.triangle_count);
+                    raw.flat_base = u32::try_from(flat_triangles)
+                        .map_err(|_| too_many("flat triangles per frame", flat_triangles + triangles))?;
+                    flat_triangles += triangles;
+                    call.flat_groups = dispatch_size(triangles, max_groups)?;
+                }
+                bytes.extend_from_slice(bytemuck::bytes_of(&raw));
+                bytes.resize(align_up(bytes.len() as u64, self.draw_stride) as usize, 0);
+                calls.push(call);
             }
-            bytes.extend_from_slice(bytemuck::bytes_of(&raw));
-            bytes.resize(align_up(bytes.len() as u64, self.draw_stride) as usize, 0);
-            calls.push(call);
         }
         let needed = (bytes.len() as u64).max(self.draw_stride);
         let max = device.limits().max_buffer_size;

@@ -1,4 +1,9 @@
 //! Mesh storage buffers, uploaded once per mesh and kept while the mesh is alive.
+//!
+//! A mesh whose vertex or index buffer would exceed the device's storage-binding limit (128 MiB
+//! on lavapipe: about 3.7 M vertices) is split into parts, runs of whole triangles in their
+//! order, each with its own compacted vertices, drawn one after the other: the image is the
+//! same, and a 10-million-triangle mesh renders on any device.
 
 use crate::GpuError;
 use material::Mesh;
@@ -9,13 +14,19 @@ use wgpu::util::DeviceExt;
 /// Floats per vertex in the vertex storage buffer: position, normal, colour.
 const FLOATS_PER_VERTEX: usize = 9;
 
-/// One uploaded mesh.
+/// One uploaded part of a mesh (the whole mesh when it fits the device's limits).
 #[derive(Debug)]
-pub(crate) struct MeshBuffers {
+pub(crate) struct MeshPart {
     pub bind_group: wgpu::BindGroup,
     /// The indices, also bound as the index buffer of indexed (Gouraud and Phong) draws.
     pub indices: wgpu::Buffer,
     pub vertex_count: u32,
+}
+
+/// One uploaded mesh: its parts, in triangle order.
+#[derive(Debug)]
+pub(crate) struct MeshBuffers {
+    pub parts: Vec<MeshPart>,
 }
 
 #[derive(Debug)]
@@ -79,41 +90,124 @@ pub(crate) fn check_storage(device: &wgpu::Device, what: &'static str, bytes: u6
     Ok(())
 }
 
+/// The largest buffer the shaders can bind as storage.
+fn storage_limit(device: &wgpu::Device) -> u64 {
+    let limits = device.limits();
+    limits.max_storage_buffer_binding_size.min(limits.max_buffer_size)
+}
+
 fn upload(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, mesh: &Mesh) -> Result<MeshBuffers, GpuError> {
-    let n = mesh.positions.len();
-    let vertex_bytes = (n as u64) * (FLOATS_PER_VERTEX as u64) * 4;
+    let limit = storage_limit(device);
+    let vertex_bytes = (mesh.positions.len() as u64) * (FLOATS_PER_VERTEX as u64) * 4;
+    let index_bytes = mesh.indices.len() as u64 * 4;
+    if vertex_bytes <= limit && index_bytes <= limit {
+        let all: Vec<u32> = (0..mesh.positions.len() as u32).collect();
+        return Ok(MeshBuffers { parts: vec![upload_part(device, layout, mesh, &all, &mesh.indices)?] });
+    }
+    let max_vertices = (limit / (FLOATS_PER_VERTEX as u64 * 4)).max(3) as usize;
+    let max_indices = ((limit / 4) as usize / 3 * 3).max(3);
+    let parts = split(mesh, max_vertices, max_indices)
+        .into_iter()
+        .map(|(vertices, indices)| upload_part(device, layout, mesh, &vertices, &indices))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(MeshBuffers { parts })
+}
+
+/// Splits a mesh's triangles, in order, into parts of at most `max_vertices` distinct vertices
+/// and `max_indices` indices: each part is its vertices (indices into the mesh) and its
+/// triangles re-indexed into them.
+pub(crate) fn split(mesh: &Mesh, max_vertices: usize, max_indices: usize) -> Vec<(Vec<u32>, Vec<u32>)> {
+    const NONE: u32 = u32::MAX;
+    let mut local = vec![NONE; mesh.positions.len()];
+    let mut parts = Vec::new();
+    let (mut vertices, mut indices): (Vec<u32>, Vec<u32>) = (Vec::new(), Vec::new());
+    for tri in mesh.indices.chunks_exact(3) {
+        let new = tri.iter().filter(|&&v| local[v as usize] == NONE).count();
+        if vertices.len() + new > max_vertices || indices.len() + 3 > max_indices {
+            for &v in &vertices {
+                local[v as usize] = NONE;
+            }
+            parts.push((std::mem::take(&mut vertices), std::mem::take(&mut indices)));
+        }
+        for &v in tri {
+            if local[v as usize] == NONE {
+                local[v as usize] = vertices.len() as u32;
+                vertices.push(v);
+            }
+            indices.push(local[v as usize]);
+        }
+    }
+    if !indices.is_empty() {
+        parts.push((vertices, indices));
+    }
+    parts
+}
+
+/// Uploads the mesh vertices `vertices` (indices into the mesh) and `indices` (into
+/// `vertices`) as one part.
+fn upload_part(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    mesh: &Mesh,
+    vertices: &[u32],
+    indices: &[u32],
+) -> Result<MeshPart, GpuError> {
+    let vertex_bytes = (vertices.len() as u64) * (FLOATS_PER_VERTEX as u64) * 4;
     check_storage(device, "mesh vertex buffer (bytes)", vertex_bytes)?;
-    check_storage(device, "mesh index buffer (bytes)", mesh.indices.len() as u64 * 4)?;
-    let vertex_count = u32::try_from(mesh.indices.len()).map_err(|_| GpuError::LimitExceeded {
+    check_storage(device, "mesh index buffer (bytes)", indices.len() as u64 * 4)?;
+    let vertex_count = u32::try_from(indices.len()).map_err(|_| GpuError::LimitExceeded {
         what: "indices per mesh",
-        needed: mesh.indices.len() as u64,
+        needed: indices.len() as u64,
         allowed: u32::MAX.into(),
     })?;
-    let mut data = Vec::with_capacity(n * FLOATS_PER_VERTEX);
-    for i in 0..n {
+    let mut data = Vec::with_capacity(vertices.len() * FLOATS_PER_VERTEX);
+    for &v in vertices {
+        let i = v as usize;
         let color = mesh.colors.as_ref().and_then(|c| c.get(i).copied()).unwrap_or(glam::Vec3::ONE);
         data.extend_from_slice(&mesh.positions[i].to_array());
         data.extend_from_slice(&mesh.normals[i].to_array());
         data.extend_from_slice(&color.to_array());
     }
     let storage = wgpu::BufferUsages::STORAGE;
-    let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+    let vertex_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("kappa vertices"),
         contents: bytemuck::cast_slice(&data),
         usage: storage,
     });
-    let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+    let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("kappa indices"),
-        contents: bytemuck::cast_slice(&mesh.indices),
+        contents: bytemuck::cast_slice(indices),
         usage: storage | wgpu::BufferUsages::INDEX,
     });
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("kappa mesh"),
         layout,
         entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: vertices.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: indices.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 0, resource: vertex_buffer.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: index_buffer.as_entire_binding() },
         ],
     });
-    Ok(MeshBuffers { bind_group, indices, vertex_count })
+    Ok(MeshPart { bind_group, indices: index_buffer, vertex_count })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    #[test]
+    fn split_parts_keep_every_triangle_in_order_within_the_bounds() {
+        let mesh = material::shapes::uv_sphere(1.0, 16, 8);
+        for (max_v, max_i) in [(3, 3), (10, 30), (40, 12), (1000, 6000)] {
+            let parts = split(&mesh, max_v, max_i);
+            let mut rebuilt: Vec<Vec3> = Vec::new();
+            for (vertices, indices) in &parts {
+                assert!(vertices.len() <= max_v && indices.len() <= max_i && indices.len() % 3 == 0);
+                rebuilt.extend(indices.iter().map(|&i| mesh.positions[vertices[i as usize] as usize]));
+            }
+            let original: Vec<Vec3> = mesh.indices.iter().map(|&i| mesh.positions[i as usize]).collect();
+            assert_eq!(rebuilt, original, "max {max_v} vertices, {max_i} indices");
+        }
+        assert_eq!(split(&mesh, usize::MAX, usize::MAX).len(), 1);
+    }
 }

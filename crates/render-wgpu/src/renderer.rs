@@ -250,7 +250,7 @@ impl Renderer {
         pass.set_bind_group(0, &self.data.frame_group, &[]);
         pass.set_bind_group(3, &self.data.flat_write_group, &[]);
         for call in flat {
-            let Some(mesh) = self.meshes.get(&call.mesh) else { continue };
+            let Some(mesh) = self.meshes.get(&call.mesh).and_then(|m| m.parts.get(call.part)) else { continue };
             pass.set_bind_group(1, &self.data.draw_group, &[call.offset]);
             pass.set_bind_group(2, &mesh.bind_group, &[]);
             pass.dispatch_workgroups(call.flat_groups.0, call.flat_groups.1, 1);
@@ -258,7 +258,8 @@ impl Renderer {
     }
 
     fn draw_call(&self, pass: &mut wgpu::RenderPass<'_>, call: &DrawCall, key: PipelineKey) {
-        let (Some(pipeline), Some(mesh)) = (self.pipelines.get(&key), self.meshes.get(&call.mesh)) else {
+        let mesh = self.meshes.get(&call.mesh).and_then(|m| m.parts.get(call.part));
+        let (Some(pipeline), Some(mesh)) = (self.pipelines.get(&key), mesh) else {
             return;
         };
         pass.set_pipeline(pipeline);

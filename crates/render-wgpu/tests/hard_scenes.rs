@@ -30,9 +30,9 @@
 //! Other bounds: a light lying in the floor's plane adds at most [`IN_PLANE`] (10⁻⁵) to the
 //! floor; the closed forms hold to 1/255 plus 1 % of the term (grazing), 10⁻³ (cone, away
 //! from its edge) or 10⁻⁴ (cancelling normals); raster-cpu's peak allocation for the 10M-triangle
-//! mesh is at most [`MESH_MEMORY_FACTOR`] (2) times the mesh's bytes plus the image's. On
-//! lavapipe render-wgpu refuses that mesh with `GpuError::LimitExceeded` (its vertex buffer is
-//! above the 128 MiB storage-binding limit), which the test accepts only with the limit named.
+//! mesh is at most [`MESH_MEMORY_FACTOR`] (2) times the mesh's bytes plus the image's.
+//! render-wgpu draws that mesh in parts where its buffers exceed the device's storage-binding
+//! limit (on lavapipe, 128 MiB: the 180.6 MB vertex buffer becomes two parts), and must agree.
 //!
 //! The GPU half is skipped (with the reason printed) when no adapter exists, and fails
 //! instead with `KAPPA_REQUIRE_GPU=1`; the CPU half always runs. The tests take one lock, so
@@ -183,6 +183,7 @@ fn frame(eye: Vec3, target: Vec3, lights: Vec<Light>, draws: Vec<Draw>) -> Frame
         cull_back_faces: false,
         lights,
         draws,
+        origin: Default::default(),
     }
 }
 
@@ -1020,27 +1021,18 @@ fn ten_million_on_the_cpu(case: &str, f: &Frame, triangles: usize, mesh_bytes: u
     fast
 }
 
-/// render-wgpu draws the 10M-triangle mesh, or refuses it with a clear error naming the limit
-/// instead of panicking. On lavapipe it refuses: the vertex storage buffer (5,015,362 vertices ×
-/// 36 bytes = 180.6 MB) is above `max_storage_buffer_binding_size` (128 MiB there); a device
-/// with a larger binding size draws it, and the parity check then applies.
+/// render-wgpu draws the 10M-triangle mesh and agrees with raster-cpu. On lavapipe its vertex
+/// buffer (5,015,362 vertices × 36 bytes = 180.6 MB) is above `max_storage_buffer_binding_size`
+/// (128 MiB there), so render-wgpu splits the mesh into parts: this case is the test of that.
 fn ten_million_on_the_gpu(shared: &mut Shared, case: &str, f: &Frame, fast: &Rendered) {
     let Some(gpu) = shared.gpu() else { return };
-    match gpu.render(f) {
-        Ok(img) => {
-            assert_finite(case, "render-wgpu", &img);
-            let g = check_agreement(case, "render-wgpu vs raster-cpu", &img, fast, PARITY);
-            common::say(&format!(
-                "{case:<44} gpu-vs-cpu: max {:>3}/255, {:>7.3} % within {}",
-                g.max,
-                g.within * 100.0,
-                PARITY.channel
-            ));
-        }
-        Err(e @ render_wgpu::GpuError::LimitExceeded { what, .. }) => {
-            assert!(what.contains("mesh"), "{case}: the limit named is {what}");
-            common::say(&format!("{case}: render-wgpu refuses the mesh: {e}"));
-        }
-        Err(e) => panic!("{case}: render-wgpu failed without naming a limit: {e}"),
-    }
+    let img = gpu.render(f).unwrap_or_else(|e| panic!("{case}: render-wgpu: {e}"));
+    assert_finite(case, "render-wgpu", &img);
+    let g = check_agreement(case, "render-wgpu vs raster-cpu", &img, fast, PARITY);
+    common::say(&format!(
+        "{case:<44} gpu-vs-cpu: max {:>3}/255, {:>7.3} % within {}",
+        g.max,
+        g.within * 100.0,
+        PARITY.channel
+    ));
 }

@@ -1,5 +1,5 @@
 //! Upper bounds on what loading may produce, so that hostile or mistaken input is an error
-//! ([`ErrorKind::Limit`](crate::ErrorKind::Limit)) rather than an out-of-memory abort or a
+//! ([`crate::ErrorKind::Limit`]) rather than an out-of-memory abort or a
 //! frame that never ends.
 
 use material::{MAX_IMAGE_PIXELS, MAX_IMAGE_SIDE};
