@@ -102,6 +102,7 @@ fn frame(u: &mut Unstructured) -> arbitrary::Result<Frame> {
         cull_back_faces: bool::arbitrary(u)?,
         lights,
         draws: vec![Draw { mesh: Arc::new(mesh), transform, material, shading }],
+        origin: Default::default(),
     })
 }
 
