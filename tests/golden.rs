@@ -69,3 +69,29 @@ fn the_readme_contact_sheet_shows_the_examples_goldens() {
         .collect();
     common::golden::compare(&root().join("docs"), "examples", &compose(&panels, 2));
 }
+
+/// Every model of `assets/models/` (and `assets/models/khronos/`) as `kappa render MODEL` shows
+/// it, with the automatic camera and the default lights, on one contact sheet: `docs/models.png`
+/// is its golden image (the default look a person sees first).
+#[test]
+fn the_models_contact_sheet_shows_every_model_with_the_default_look() {
+    use kappa::sheet::{Panel, compose};
+    let mut files: Vec<PathBuf> = ["assets/models", "assets/models/khronos"]
+        .iter()
+        .flat_map(|d| std::fs::read_dir(root().join(d)).unwrap().map(|e| e.unwrap().path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "gltf" || e == "glb"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 15, "{} models", files.len());
+    let mut backend = select_backend(BackendChoice::Cpu).unwrap().backend;
+    let panels: Vec<Panel> = files
+        .iter()
+        .map(|p| {
+            let mut scene = Scene::load(p).unwrap_or_else(|e| panic!("{e}"));
+            scene.set_size(200, 150);
+            let (image, _) = kappa::render_scene(&mut scene, backend.as_mut()).unwrap();
+            Panel::new(p.file_stem().unwrap().to_string_lossy(), image)
+        })
+        .collect();
+    common::golden::compare(&root().join("docs"), "models", &compose(&panels, 4));
+}

@@ -7,7 +7,7 @@
 //! | Phong | from glTF | why |
 //! |---|---|---|
 //! | m_d | `c·(1 − m)` | metals have no diffuse lobe |
-//! | m_a | `m_d` | the scene-file convention: ambient follows diffuse |
+//! | m_a | `c` | the base colour, for metals too: ambient light shows a metal's colour (with `m_d = 0` it would show nothing but highlights) |
 //! | m_s | `0.04·(1 − m) + c·m` | the specular colour at normal incidence (F0) of the glTF BRDF |
 //! | σ (Blinn) | `−2·ln 2 / ln(1 − k)`, `k = (√2 − 1)·α²/(1 − α²)`, `α = max(r², 10⁻³)`; 0 where `k ≥ 1` (r ≳ 0.917); at most 10⁶ | the Blinn lobe `(N·H)^σ` as wide at half maximum as the GGX lobe of the glTF BRDF |
 //! | m_e | `e` | emission passes through |
@@ -115,7 +115,7 @@ impl Material {
         let diffuse = mr.base_color * (1.0 - m);
         let specular = Vec3::splat(0.04 * (1.0 - m)) + mr.base_color * m;
         Material::from_surface(Surface {
-            ambient: diffuse,
+            ambient: mr.base_color,
             diffuse,
             specular,
             emissive: mr.emissive,

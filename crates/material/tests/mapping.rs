@@ -13,11 +13,12 @@ fn dielectric_metal_and_between() {
     let d = map(c, 0.0, 0.5, Vec3::ZERO);
     assert_eq!((d.diffuse(), d.ambient(), d.specular()), (c, c, Vec3::splat(0.04)));
     let m = map(c, 1.0, 0.5, Vec3::ZERO);
-    assert_eq!((m.diffuse(), m.ambient(), m.specular()), (Vec3::ZERO, Vec3::ZERO, c));
+    // A metal: no diffuse, and ambient light shows its colour.
+    assert_eq!((m.diffuse(), m.ambient(), m.specular()), (Vec3::ZERO, c, c));
     let h = map(c, 0.25, 0.5, Vec3::ZERO);
     assert!((h.diffuse() - c * 0.75).abs().max_element() < 1e-7);
     assert!((h.specular() - (Vec3::splat(0.04 * 0.75) + c * 0.25)).abs().max_element() < 1e-7);
-    assert_eq!(h.ambient(), h.diffuse());
+    assert_eq!(h.ambient(), c);
     for mat in [d, m, h] {
         assert_eq!(mat.shininess(), blinn_shininess_from_roughness(0.5));
     }

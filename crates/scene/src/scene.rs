@@ -56,24 +56,44 @@ pub struct Scene {
     program_camera: Option<hecs::Entity>,
 }
 
-/// The default lights of a glTF file that has none: a white directional key light coming from
-/// above, behind the camera's left shoulder, and a dim ambient light.
-pub fn default_lights(camera: &Camera) -> [Light; 2] {
-    let forward = (camera.target - camera.eye).normalize_or(Vec3::NEG_Z);
-    let right = forward.cross(Vec3::Y).normalize_or(Vec3::X);
-    let direction = (forward - 0.6 * right - 0.8 * Vec3::Y).normalize();
-    [Light::directional(direction, Vec3::ONE, 1.0), Light::ambient(Vec3::ONE, 0.15)]
+/// The default lights of a glTF file that has none: a classic three-point rig, placed relative
+/// to the camera (f its forward axis, r its right, u its up; each direction is the way the light
+/// travels), all white:
+///
+/// | light | direction | intensity |
+/// |---|---|---|
+/// | key | `0.6f + 0.4r − 0.4u` (from the upper left, in front) | 0.75 |
+/// | fill | `0.5f − 0.9r − 0.15u` (from the right, low) | 0.25 |
+/// | rim | `−f − 0.25r − 0.7u` (from above, behind the model) | 0.4 |
+/// | ambient | | 0.1 |
+///
+/// Seen from the [`frame_bounds`] three-quarter view, the three visible faces of a box get
+/// clearly different shades (Lambert: 0.81 on the top, 0.57 on the left, 0.33 on the right),
+/// and the ambient light shows a metal's colour (the metallic mapping gives m_a the base colour).
+pub fn default_lights(camera: &Camera) -> [Light; 4] {
+    let f = (camera.target - camera.eye).normalize_or(Vec3::NEG_Z);
+    let r = f.cross(Vec3::Y).normalize_or(Vec3::X);
+    let u = r.cross(f);
+    let light = |d: Vec3, i: f32| Light::directional(d.normalize(), Vec3::ONE, i);
+    [
+        light(0.6 * f + 0.4 * r - 0.4 * u, 0.75),
+        light(0.5 * f - 0.9 * r - 0.15 * u, 0.25),
+        light(-f - 0.25 * r - 0.7 * u, 0.4),
+        Light::ambient(Vec3::ONE, 0.1),
+    ]
 }
 
-/// A camera with vertical field of view `fov_y_deg` that frames `bounds` (seen from the front,
-/// slightly above and to the right) for an image of aspect `aspect`.
+/// A camera with vertical field of view `fov_y_deg` that frames `bounds` for an image of aspect
+/// `aspect`: a three-quarter view from above (from the +X, +Y, +Z side: 27° up, 38° round from
+/// the front), so that the top and two sides of a box show, at the distance where the bounding
+/// sphere fits the narrower field of view.
 pub fn frame_bounds(bounds: Aabb, fov_y_deg: f32, aspect: f32) -> Camera {
     let center = bounds.center();
     let radius = ((bounds.max - bounds.min).length() * 0.5).max(1e-3);
     let half_y = (fov_y_deg.to_radians() * 0.5).max(1e-3);
     let half_x = (half_y.tan() * aspect).atan();
     let dist = radius / half_y.min(half_x).sin() * 1.05;
-    let eye = center + Vec3::new(0.35, 0.3, 1.0).normalize() * dist;
+    let eye = center + Vec3::new(1.0, 0.85, 1.3).normalize() * dist;
     Camera {
         eye,
         target: center,

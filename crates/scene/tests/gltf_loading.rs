@@ -214,7 +214,7 @@ fn a_model_without_lights_gets_default_lights_and_a_framing_camera() {
     assert_eq!(scene.report.camera, scene::CameraSource::Framed);
     let (frame, report) = scene.frame_report();
     assert_eq!((report.draws, report.culled_draws.len()), (1, 0));
-    assert_eq!(report.lights.directional + report.lights.ambient, 2);
+    assert_eq!((report.lights.directional, report.lights.ambient), (3, 1));
     // The whole unit sphere is inside the view: every corner of its box projects inside NDC.
     let vp = frame.world_camera().view_projection(frame.output.aspect());
     for c in (scene::Aabb { min: Vec3::splat(-1.0), max: Vec3::ONE }).corners() {
@@ -292,4 +292,34 @@ fn a_node_chain_100_000_deep_loads_and_gathers_in_linear_time() {
     let z = frame.world_point(frame.draws[0].transform.w_axis.truncate()).z;
     assert!((z - 0.99999).abs() < 1e-3, "{z}");
     assert!(t0.elapsed().as_secs() < 30, "took {:?}", t0.elapsed());
+}
+
+/// The default look: the framing camera shows the top and two sides of a box, and the default
+/// lights give those three faces clearly different shades (Lambert sums of the rig).
+#[test]
+fn the_default_look_shows_three_faces_of_a_box_in_three_shades() {
+    let mut scene = Scene::load(&model("cube.gltf")).unwrap();
+    let frame = scene.frame();
+    let cam = frame.world_camera();
+    let center = Vec3::ZERO;
+    let to_eye = (cam.eye - center).normalize();
+    let faces = [Vec3::X, Vec3::Y, Vec3::Z, Vec3::NEG_X, Vec3::NEG_Y, Vec3::NEG_Z];
+    let visible: Vec<Vec3> = faces.into_iter().filter(|n| n.dot(to_eye) > 0.2).collect();
+    assert_eq!(visible, [Vec3::X, Vec3::Y, Vec3::Z], "the top and two sides show (eye {})", cam.eye);
+    let shade = |n: Vec3| -> f32 {
+        frame
+            .lights
+            .iter()
+            .map(|l| match l.kind {
+                LightKind::Directional { direction } => l.diffuse.x * n.dot(-direction).max(0.0),
+                LightKind::Ambient => l.ambient.x,
+                _ => 0.0,
+            })
+            .sum()
+    };
+    let s: Vec<f32> = visible.iter().map(|&n| shade(n)).collect();
+    for (i, j) in [(0, 1), (1, 2), (0, 2)] {
+        assert!((s[i] - s[j]).abs() > 0.15, "faces {} and {} shade {} and {}", visible[i], visible[j], s[i], s[j]);
+    }
+    assert!(s.iter().all(|&x| (0.25..=1.0).contains(&x)), "{s:?}");
 }
