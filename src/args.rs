@@ -69,6 +69,36 @@ pub enum Command {
         #[command(flatten)]
         opts: Options,
     },
+    /// Reports: `speed-vs-error` times every configuration and measures its error.
+    #[cfg(feature = "cpu")]
+    Report {
+        #[command(subcommand)]
+        what: ReportKind,
+    },
+}
+
+/// The reports `kappa report` writes.
+#[cfg(feature = "cpu")]
+#[derive(Subcommand, Debug)]
+pub enum ReportKind {
+    /// Every shading mode, specular model, tessellation level and path (CPU f32 and f64, wgpu
+    /// where compiled in and available) on the benchmark scenes, the showcase and a glTF model:
+    /// time against error (supersampled f64 reference), as CSV, Markdown and an SVG plot. Run
+    /// from the repository root (it reads `assets/`).
+    SpeedVsError {
+        /// The folder the files are written to.
+        #[arg(long, value_name = "DIR", default_value = "docs/report")]
+        out: PathBuf,
+        /// Frames timed per configuration (after up to 3 warm-up frames).
+        #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=1000))]
+        frames: u32,
+        /// Image width.
+        #[arg(long, default_value_t = 320, value_parser = size)]
+        width: u32,
+        /// Image height.
+        #[arg(long, default_value_t = 180, value_parser = size)]
+        height: u32,
+    },
 }
 
 /// Options every subcommand takes.

@@ -55,6 +55,10 @@
 pub use lighting_math;
 pub use material;
 pub use material::shapes;
+#[cfg(feature = "cpu")]
+pub use raster_cpu;
+#[cfg(feature = "wgpu")]
+pub use render_wgpu;
 pub use scene;
 pub use scene::{glam, hecs};
 

@@ -1,6 +1,8 @@
 //! The `kappa` command: render, benchmark and inspect scenes.
 
 mod args;
+#[cfg(feature = "cpu")]
+mod report;
 #[cfg(feature = "window")]
 mod view;
 
@@ -58,6 +60,13 @@ fn run(cmd: Command) -> Result<(), Error> {
         Command::Render { opts, out, backend } => render(&opts, backend, &out),
         Command::Bench { opts, frames, stages, backend } => bench(&opts, backend, frames as usize, stages),
         Command::Info { opts } => info(&opts),
+        #[cfg(feature = "cpu")]
+        Command::Report { what: args::ReportKind::SpeedVsError { out, frames, width, height } } => {
+            let opts = report::Options { out, frames: frames as usize, size: (width, height), root: ".".into() };
+            let rows = report::run(&opts)?;
+            println!("report: {} rows written to {}", rows.len(), report::shown(&opts.out));
+            Ok(())
+        }
         #[cfg(feature = "window")]
         Command::View { opts, backend, frames, screenshot } => view::view(&opts, backend, frames, screenshot),
     }

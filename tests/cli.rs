@@ -500,3 +500,46 @@ fn wgpu_backend_renders_or_says_there_is_no_adapter() {
         assert!(out.contains("backend: wgpu"), "auto passed over a hardware adapter ({adapter}): {out}{err}");
     }
 }
+
+#[cfg(feature = "cpu")]
+#[test]
+fn report_speed_vs_error_writes_its_csv_table_and_plot() {
+    let out = out_dir("report");
+    for f in ["speed-vs-error.csv", "speed-vs-error.md", "speed-vs-error.svg"] {
+        let _ = std::fs::remove_file(out.join(f));
+    }
+    let o = kappa(&[
+        "report",
+        "speed-vs-error",
+        "--out",
+        out.to_str().unwrap(),
+        "--frames",
+        "1",
+        "--width",
+        "32",
+        "--height",
+        "18",
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let csv = std::fs::read_to_string(out.join("speed-vs-error.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    // 14 scenes × 3 shadings × 2 specular models × the paths (CPU f32 and f64, wgpu when present).
+    let paths = if cfg!(feature = "wgpu") && !text(&o.stderr).contains("no wgpu path") { 3 } else { 2 };
+    assert_eq!(rows.len(), 14 * 3 * 2 * paths, "{csv}");
+    for row in &rows {
+        let f: Vec<&str> = row.split(',').collect();
+        assert_eq!(f.len(), 10, "{row}");
+        let flip: f64 = f[9].parse().unwrap();
+        assert!((0.0..=1.0).contains(&flip) && f[4].parse::<f64>().unwrap() > 0.0, "{row}");
+    }
+    // The coarse sphere under Gouraud is farther from the reference than the fine one under Phong.
+    let flip_of = |scene: &str, shading: &str| -> f64 {
+        let row = rows.iter().find(|r| r.starts_with(&format!("{scene},cpu-f32,{shading},phong,"))).unwrap();
+        row.rsplit(',').next().unwrap().parse().unwrap()
+    };
+    assert!(flip_of("sphere-16", "gouraud") > flip_of("sphere-256", "phong"), "{csv}");
+    let md = std::fs::read_to_string(out.join("speed-vs-error.md")).unwrap();
+    assert!(md.contains("★") && md.contains("| cpu-f32 phong phong |") && md.contains("## Tessellation"), "{md}");
+    let svg = std::fs::read_to_string(out.join("speed-vs-error.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("cpu-f32 gouraud phong"), "{}", &svg[..svg.len().min(200)]);
+}
