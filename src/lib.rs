@@ -63,6 +63,7 @@ pub use scene;
 pub use scene::{glam, hecs};
 
 mod backend;
+pub mod bench_meshes;
 mod error;
 pub mod input;
 pub mod orbit;

@@ -46,6 +46,10 @@ fn sphere(segments: u32) -> Build {
 pub fn all(root: &Path) -> Result<Vec<ReportScene>, Error> {
     let mut out = Vec::new();
     let dir = root.join("assets/bench");
+    // The benchmark scenes' meshes are generated (and git-ignored): written where missing.
+    let generated = dir.join("generated");
+    kappa::bench_meshes::ensure(&generated)
+        .map_err(|e| Error::Write { path: generated.clone(), reason: e.to_string() })?;
     let mut bench: Vec<_> = std::fs::read_dir(&dir)
         .map_err(|e| Error::Backend(format!("{}: {e}", dir.display())))?
         .filter_map(|e| e.ok().map(|e| e.path()))
