@@ -28,6 +28,9 @@ pub(crate) struct Prepared<T> {
     /// Which of the three colours are not all zero: a term whose colour is zero adds exactly
     /// zero, so its work is skipped.
     has: Has,
+    /// Whether the light's geometry is usable (see [`Prepared::new`]); where not, the colours
+    /// are zero and the geometry a harmless stand-in.
+    usable: bool,
 }
 
 /// Which colours of a light are not zero.
@@ -132,6 +135,43 @@ impl<T: Real> Prepared<T> {
             diffuse: colour(light.diffuse),
             specular: colour(light.specular),
             has: Has { ambient: has(light.ambient), diffuse: has(light.diffuse), specular: has(light.specular) },
+            usable,
+        }
+    }
+}
+
+impl Prepared<f32> {
+    /// The public, plain-data view of the `f32` preparation.
+    pub(crate) fn to_public(self) -> crate::prepared::PreparedLight {
+        use crate::prepared::{PreparedAttenuation as A, PreparedCone as C, PreparedGeometry as G};
+        let v = |v: V3<f32>| glam::Vec3::new(v.x, v.y, v.z);
+        let geometry = match self.kind {
+            PreparedKind::Ambient => G::Ambient,
+            PreparedKind::Directional { to_light } => G::Directional { to_light: v(to_light) },
+            PreparedKind::Positional { position, attenuation, spot } => G::Positional {
+                position: v(position),
+                attenuation: match attenuation {
+                    PreparedAttenuation::None => A::None,
+                    PreparedAttenuation::Classic { kc, kl, kq } => A::Classic { kc, kl, kq },
+                    PreparedAttenuation::Range { inv_range } => A::Range { inv_range },
+                },
+                spot: spot.map(|c| {
+                    let form = match c.form {
+                        ConeForm::Classic { one_minus_cos_cutoff, exponent } => {
+                            C::Classic { one_minus_cos_cutoff, exponent }
+                        }
+                        ConeForm::Smooth { cos_outer, inv_span } => C::Smooth { cos_outer, inv_span },
+                    };
+                    (v(c.axis), form)
+                }),
+            },
+        };
+        crate::prepared::PreparedLight {
+            geometry,
+            ambient: v(self.ambient),
+            diffuse: v(self.diffuse),
+            specular: v(self.specular),
+            usable: self.usable,
         }
     }
 }

@@ -81,6 +81,7 @@ mod equation;
 mod lanes;
 pub mod light;
 pub mod options;
+pub mod prepared;
 mod real;
 pub mod surface;
 pub mod terms;
@@ -88,6 +89,7 @@ pub mod terms;
 pub use batch::{BatchInput, BatchLengthError, SimdLevel};
 pub use light::{Attenuation, Cone, Light, LightError, LightKind, MIN_ATTENUATION_DENOMINATOR};
 pub use options::{Eye, LightingOptions, Specular, TermSet, Viewer};
+pub use prepared::{PreparedAttenuation, PreparedCone, PreparedGeometry, PreparedLight};
 pub use surface::Surface;
 pub use terms::{Terms, TermsF64};
 

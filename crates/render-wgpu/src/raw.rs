@@ -2,14 +2,18 @@
 
 use bytemuck::{Pod, Zeroable};
 use glam::{Mat4, Vec3};
-use lighting_math::{Attenuation, Cone, Eye, Light, LightKind, LightingOptions, Specular, Surface, TermSet, Viewer};
+use lighting_math::{
+    Eye, Light, LightingOptions, PreparedAttenuation, PreparedCone, PreparedGeometry, Specular, Surface, TermSet,
+    Viewer,
+};
 use material::Draw;
 
 /// One light as the shaders read it from the light storage buffer (`LightRaw` in lighting.wgsl).
 ///
-/// The cosines of the cone and the inverse range are prepared here in `f64` and rounded to
-/// `f32`, exactly as lighting-math prepares them for its `f32` path (cos 90° is exactly 0; the
-/// smooth cone's `inv_span` is `1/max(cos inner − cos outer, 0.001)`).
+/// Built from lighting-math's own `f32` preparation ([`Light::prepared`]): the cosines of the
+/// cone and the inverse range computed in `f64` and rounded to `f32` (cos 90° is exactly 0; the
+/// smooth cone's `inv_span` is `1/max(cos inner − cos outer, 0.001)`), directions normalised in
+/// `f64`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct LightRaw {
@@ -46,97 +50,52 @@ pub struct LightRaw {
 /// The size of one [`LightRaw`] in the light buffer, in bytes.
 pub const LIGHT_RAW_SIZE: u64 = std::mem::size_of::<LightRaw>() as u64;
 
-/// cos of an angle in degrees, in f64, with cos 90° exactly 0 (as lighting-math prepares it).
-fn cos_deg(deg: f32) -> f64 {
-    if deg == 90.0 { 0.0 } else { (deg as f64).to_radians().cos() }
-}
-
-/// 1 − cos of an angle in degrees, as 2·sin²(θ/2) in f64, 1 at 90° (as lighting-math prepares it).
-fn one_minus_cos_deg(deg: f32) -> f64 {
-    if deg == 90.0 { 1.0 } else { 2.0 * ((deg as f64).to_radians() * 0.5).sin().powi(2) }
-}
-
-/// `v` normalised in f64 and rounded to f32; `None` for a zero or non-finite vector.
-fn unit(v: Vec3) -> Option<Vec3> {
-    let d = v.as_dvec3();
-    let m = d.abs().max_element();
-    if !d.is_finite() || m == 0.0 {
-        return None;
-    }
-    Some((d / m).normalize().as_vec3())
-}
-
 impl LightRaw {
-    /// The shader layout of `light`. A light with a zero or non-finite direction, or a
-    /// non-finite position, lights nothing (its colours are zero), as in lighting-math.
+    /// The shader layout of `light`, from lighting-math's own `f32` preparation
+    /// ([`Light::prepared`]). A light with a zero or non-finite direction, or a non-finite
+    /// position, lights nothing (its colours are zero, its position the origin).
     pub fn from_light(light: &Light) -> LightRaw {
+        let p = light.prepared();
         let mut raw = LightRaw {
-            ambient: light.ambient.to_array(),
-            diffuse: light.diffuse.to_array(),
-            specular: light.specular.to_array(),
+            ambient: p.ambient.to_array(),
+            diffuse: p.diffuse.to_array(),
+            specular: p.specular.to_array(),
             ..LightRaw::default()
         };
-        let mut usable = light.position().is_none_or(|p| p.is_finite());
-        let mut dir = |d: Vec3| {
-            unit(d).unwrap_or_else(|| {
-                usable = false;
-                Vec3::NEG_Y
-            })
-        };
-        match light.kind {
-            LightKind::Ambient => raw.kind = 0,
-            LightKind::Directional { direction } => {
+        match p.geometry {
+            PreparedGeometry::Ambient => raw.kind = 0,
+            PreparedGeometry::Directional { to_light } => {
                 raw.kind = 1;
-                raw.direction = (-dir(direction)).to_array();
+                raw.direction = to_light.to_array();
             }
-            LightKind::Point { position, attenuation } => {
+            PreparedGeometry::Positional { position, attenuation, spot } => {
                 raw.kind = 2;
                 raw.position = position.to_array();
-                raw.set_attenuation(attenuation);
-            }
-            LightKind::Spot { position, direction, attenuation, cone } => {
-                raw.kind = 3;
-                raw.position = position.to_array();
-                raw.direction = dir(direction).to_array();
-                raw.set_attenuation(attenuation);
-                raw.set_cone(cone);
+                match attenuation {
+                    PreparedAttenuation::None => raw.attenuation = 0,
+                    PreparedAttenuation::Classic { kc, kl, kq } => {
+                        raw.attenuation = 1;
+                        (raw.att_a, raw.att_b, raw.att_c) = (kc, kl, kq);
+                    }
+                    PreparedAttenuation::Range { inv_range } => {
+                        raw.attenuation = 2;
+                        raw.att_a = inv_range;
+                    }
+                }
+                if let Some((axis, cone)) = spot {
+                    raw.kind = 3;
+                    raw.direction = axis.to_array();
+                    (raw.cone, raw.cone_a, raw.cone_b) = match cone {
+                        PreparedCone::Classic { one_minus_cos_cutoff, exponent } => (0, one_minus_cos_cutoff, exponent),
+                        PreparedCone::Smooth { cos_outer, inv_span } => (1, cos_outer, inv_span),
+                    };
+                }
             }
         }
-        if !usable {
-            (raw.ambient, raw.diffuse, raw.specular, raw.position) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
+        if !p.usable {
+            raw.position = [0.0; 3];
         }
         raw
-    }
-
-    fn set_attenuation(&mut self, a: Attenuation) {
-        match a {
-            Attenuation::None => self.attenuation = 0,
-            Attenuation::Classic { constant, linear, quadratic } => {
-                self.attenuation = 1;
-                (self.att_a, self.att_b, self.att_c) = (constant, linear, quadratic);
-            }
-            Attenuation::Range { range } => {
-                self.attenuation = 2;
-                self.att_a = (1.0 / range as f64) as f32;
-            }
-        }
-    }
-
-    fn set_cone(&mut self, c: Cone) {
-        match c {
-            Cone::Classic { cutoff_deg, exponent } => {
-                self.cone = 0;
-                self.cone_a = one_minus_cos_deg(cutoff_deg) as f32;
-                // Negative and NaN exponents (invalid input) count as 0, as in lighting-math.
-                self.cone_b = exponent.max(0.0);
-            }
-            Cone::Smooth { inner_deg, outer_deg } => {
-                let (ci, co) = (cos_deg(inner_deg), cos_deg(outer_deg));
-                self.cone = 1;
-                self.cone_a = co as f32;
-                self.cone_b = (1.0 / (ci - co).max(0.001)) as f32;
-            }
-        }
     }
 }
 
@@ -179,8 +138,8 @@ impl ShadingRaw {
         ShadingRaw {
             eye_position: eye.position.to_array(),
             light_count,
-            // Normalised in f64 (+Z where zero or non-finite), as lighting-math prepares the eye.
-            eye_backward: unit(eye.backward).unwrap_or(Vec3::Z).to_array(),
+            // As lighting-math prepares the eye: normalised in f64, +Z where zero or non-finite.
+            eye_backward: eye.prepared_backward().to_array(),
             specular_model: match options.specular {
                 Specular::Phong => 0,
                 Specular::Blinn => 1,
@@ -332,6 +291,7 @@ pub struct TermsRaw {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use lighting_math::{Attenuation, Cone, LightKind};
 
     #[test]
     fn sizes_match_the_wgsl_layouts() {

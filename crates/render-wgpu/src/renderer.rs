@@ -7,7 +7,7 @@ use crate::frame_data::{DrawCall, FrameData};
 use crate::layouts::{Layouts, PipelineKey, Pipelines};
 use crate::meshes::MeshCache;
 use crate::raw::OutputMode;
-use crate::targets::{Depth, LINEAR_FORMAT, Offscreen};
+use crate::targets::{Depth, LINEAR_FORMAT, Offscreen, RGBA8_FORMAT, RGBA8_SRGB_FORMAT, ReadBack};
 use glam::Vec3;
 use material::frame::linear_to_srgb;
 use material::{Encoding, Frame, Rendered, ShadingMode};
@@ -24,6 +24,7 @@ pub struct Renderer {
     offscreen: Option<Offscreen>,
     view_depth: Option<Depth>,
     pub(crate) shade_pass: Option<ShadePass>,
+    last_read_back: u64,
 }
 
 impl Renderer {
@@ -65,6 +66,7 @@ impl Renderer {
             offscreen: None,
             view_depth: None,
             shade_pass: None,
+            last_read_back: 0,
         })
     }
 
@@ -119,24 +121,41 @@ impl Renderer {
         let (width, height) = (frame.output.width, frame.output.height);
         if self.offscreen.as_ref().is_none_or(|o| o.size != (width, height)) {
             self.offscreen = None;
-            self.offscreen = Some(Offscreen::new(&self.gpu.device, width, height)?);
+            self.offscreen = Some(Offscreen::new(&self.gpu.device, width, height));
         }
-        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-        let calls = self.prepare(frame, LINEAR_FORMAT, OutputMode::Raw)?;
+        let what = read_back(&frame.output);
+        let mode = output_mode(what.format, frame.output.encoding);
+        let calls = self.prepare(frame, what.format, mode)?;
+        let Some(target) = self.offscreen.as_mut() else {
+            return Err(GpuError::Wgpu("no offscreen target".into()));
+        };
+        target.prepare(&self.gpu.device, what)?;
         let Some(target) = self.offscreen.as_ref() else {
             return Err(GpuError::Wgpu("no offscreen target".into()));
         };
-        let background = clear_color(frame.output.background, OutputMode::Raw);
-        self.encode(&mut encoder, &calls, &target.color_view, &target.depth.view, background);
-        target.copy(&mut encoder);
+        let Some(view) = target.colour_view(what.format) else {
+            return Err(GpuError::Wgpu("no offscreen colour target".into()));
+        };
+        let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+        let background = clear_color(frame.output.background, mode);
+        self.encode(&mut encoder, &calls, view, &target.depth.view, background);
+        target.copy(&mut encoder, what);
         self.gpu.queue.submit([encoder.finish()]);
-        target.read_into(&self.gpu, &mut out.linear, &mut out.depth)?;
+        self.last_read_back = target.read_into(&self.gpu, what, out)?;
         self.meshes.prune();
         (out.width, out.height) = (width, height);
-        out.rgba8.clear();
-        out.rgba8.resize(out.linear.len() * 4, 0);
-        material::Encoder::new(frame.output.encoding).row(&out.linear, &mut out.rgba8);
+        if what.format == LINEAR_FORMAT {
+            out.rgba8.resize(out.linear.len() * 4, 0);
+            material::Encoder::new(frame.output.encoding).row(&out.linear, &mut out.rgba8);
+        }
         Ok(())
+    }
+
+    /// The bytes the last headless render read back from the device (4 a pixel for an
+    /// RGBA8-only frame, plus 16 for the linear colour and 4 for the depth when the frame's
+    /// `extras` ask for them).
+    pub fn last_read_back(&self) -> u64 {
+        self.last_read_back
     }
 
     /// Renders `frame` into `view` (for example a window surface's texture) of `format`,
@@ -228,7 +247,9 @@ impl Renderer {
         });
         pass.set_bind_group(0, &self.data.frame_group, &[]);
         pass.set_bind_group(3, &self.data.flat_read_group, &[]);
-        // Depth of the Phong draws first, so that their pixels are shaded once.
+        // Depth of the Phong draws first, so that their pixels are shaded once. It pays on
+        // lavapipe even for one convex mesh and one light (phong-sphere-3k-1pt: 85 ms a frame
+        // with it, 123 ms without; phong-bunny-70k-8pt: 850 against 990 ms).
         for call in calls.iter().filter(|c| c.key.mode == ShadingMode::Phong) {
             self.draw_call(&mut pass, call, depth_key(call.key));
         }
@@ -272,6 +293,19 @@ impl Renderer {
             pass.draw_indexed(0..call.vertex_count, 0, 0..1);
         }
     }
+}
+
+/// What a headless render of `output` renders into and reads back: the float target only when
+/// the linear colour is asked for (the image is then encoded from it on the CPU, as raster-cpu
+/// encodes), else an 8-bit target the shader or the hardware encodes into, read back as the
+/// image itself; the depth only when asked for.
+fn read_back(output: &material::Output) -> ReadBack {
+    let format = match (output.extras.linear, output.encoding) {
+        (true, _) => LINEAR_FORMAT,
+        (false, Encoding::Srgb) => RGBA8_SRGB_FORMAT,
+        (false, Encoding::Linear) => RGBA8_FORMAT,
+    };
+    ReadBack { format, depth: output.extras.depth }
 }
 
 /// The depth pre-pass variant of a Phong pipeline key.

@@ -323,3 +323,34 @@ fn render_into_reuses_the_image_and_draws_what_render_draws() {
     assert_eq!(buffers(&image), before, "the same size reuses the same buffers");
     assert_eq!(image, gpu.render(&other).expect("render"));
 }
+
+#[test]
+fn rgba8_only_frames_read_back_only_rgba8_and_match_the_full_path() {
+    let Some(mut gpu) = common::gpu("rgba8 only") else { return };
+    let mesh = Arc::new(sphere(1.0, 24, 12));
+    let (w, h) = (64u32, 48u32);
+    for encoding in [Encoding::Srgb, Encoding::Linear] {
+        for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+            let mut full = frame(w, h, ring_of_lights(3), &mesh, mode);
+            full.output.encoding = encoding;
+            let all = gpu.render(&full).expect("render");
+            assert_eq!(gpu.last_read_back(), u64::from(w * h) * (16 + 4));
+            let mut lean = full.clone();
+            lean.output.extras = Extras::NONE;
+            let only = gpu.render(&lean).expect("render");
+            assert_eq!(gpu.last_read_back(), u64::from(w * h) * 4, "{encoding:?} {mode:?}: read back more than RGBA8");
+            assert!(only.linear.is_empty() && only.depth.is_empty(), "{encoding:?} {mode:?}: extras filled");
+            assert_eq!((only.width, only.height, only.rgba8.len()), (w, h, all.rgba8.len()));
+            // The 8-bit target encodes in the hardware (sRGB) or rounds (linear) where the full
+            // path encodes on the CPU: at most one code apart.
+            let worst = all.rgba8.iter().zip(&only.rgba8).map(|(a, b)| a.abs_diff(*b)).max().unwrap_or(0);
+            assert!(worst <= 1, "{encoding:?} {mode:?}: RGBA8 differs by {worst} codes from the full path");
+            let mut depth_only = full.clone();
+            depth_only.output.extras = Extras { linear: false, depth: true };
+            let d = gpu.render(&depth_only).expect("render");
+            assert_eq!(gpu.last_read_back(), u64::from(w * h) * (4 + 4));
+            assert!(d.linear.is_empty());
+            assert_eq!((d.depth, d.rgba8), (all.depth.clone(), only.rgba8.clone()));
+        }
+    }
+}
