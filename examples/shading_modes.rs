@@ -19,7 +19,7 @@ use kappa::sheet::{Panel, compose, difference};
 
 fn sphere_scene(segments: u32, mode: ShadingMode, unlit: bool) -> Scene {
     let mut s = common::scene(160, 160, Vec3::new(0.0, 0.0, 3.6), Vec3::ZERO);
-    s.settings.shading = mode;
+    s.settings.shading = mode.into();
     let diffuse = Vec3::new(0.2, 0.35, 0.8);
     let m = common::material(diffuse * 0.3, diffuse, Vec3::splat(0.9), 200.0);
     // Unlit: the diffuse colour as emission, and only the emissive term summed.

@@ -5,6 +5,7 @@ use kappa::BackendChoice;
 use kappa::lighting_math::{LightingOptions, Specular, TermSet, Viewer};
 use kappa::material::{MAX_IMAGE_SIDE, ShadingMode};
 use kappa::scene::Limits;
+use kappa::scene::ShadingChoice;
 use std::path::PathBuf;
 
 /// kappa renders scenes of classic local illumination (κ = c_a + I_d·c_d + I_s·c_s).
@@ -132,14 +133,17 @@ pub enum Shading {
     Gouraud,
     /// Lit per pixel.
     Phong,
+    /// Per object, the cheapest of the three within one 8-bit step of Phong (estimated).
+    Auto,
 }
 
-impl From<Shading> for ShadingMode {
-    fn from(s: Shading) -> ShadingMode {
+impl From<Shading> for ShadingChoice {
+    fn from(s: Shading) -> ShadingChoice {
         match s {
-            Shading::Flat => ShadingMode::Flat,
-            Shading::Gouraud => ShadingMode::Gouraud,
-            Shading::Phong => ShadingMode::Phong,
+            Shading::Flat => ShadingMode::Flat.into(),
+            Shading::Gouraud => ShadingMode::Gouraud.into(),
+            Shading::Phong => ShadingMode::Phong.into(),
+            Shading::Auto => ShadingChoice::AUTO,
         }
     }
 }

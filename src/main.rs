@@ -73,7 +73,7 @@ fn load(opts: &Options) -> Result<Scene, Error> {
         scene.set_size(opts.width.unwrap_or(o.width), opts.height.unwrap_or(o.height));
     }
     if let Some(mode) = opts.shading {
-        scene.force_shading(mode.into());
+        scene.force_shading(kappa::scene::ShadingChoice::from(mode));
     }
     scene.settings.lighting = opts.lighting(scene.settings.lighting);
     Ok(scene)

@@ -4,7 +4,7 @@ use crate::args::Options;
 use kappa::lighting_math::{Specular, TermSet, Viewer};
 use kappa::material::{Material, ShadingMode};
 use kappa::scene::hecs::Entity;
-use kappa::scene::{LightSource, Scene};
+use kappa::scene::{LightSource, Scene, ShadingChoice};
 use kappa::window::{Control, Input, Key, WindowOptions};
 use kappa::{BackendChoice, Error, Orbit};
 use std::path::PathBuf;
@@ -12,7 +12,7 @@ use std::path::PathBuf;
 /// The viewer's keys, printed by `h`.
 pub const KEYS: &str = "kappa view keys:
   mouse      left drag: orbit; right or middle drag: pan; wheel: zoom
-  m          shading mode: flat, gouraud, phong
+  m          shading mode: flat, gouraud, phong, auto
   b          specular: phong (R·E)^σ or blinn (N·H)^σ
   v          viewer: local or infinite
   t          terms: all, ambient alone, diffuse alone, specular alone, emissive alone
@@ -63,9 +63,10 @@ impl State {
                 Key::Char('h') => println!("{KEYS}"),
                 Key::Char('m') => {
                     let next = match scene.settings.shading {
-                        ShadingMode::Flat => ShadingMode::Gouraud,
-                        ShadingMode::Gouraud => ShadingMode::Phong,
-                        ShadingMode::Phong => ShadingMode::Flat,
+                        ShadingChoice::Fixed(ShadingMode::Flat) => ShadingMode::Gouraud.into(),
+                        ShadingChoice::Fixed(ShadingMode::Gouraud) => ShadingMode::Phong.into(),
+                        ShadingChoice::Fixed(ShadingMode::Phong) => ShadingChoice::AUTO,
+                        ShadingChoice::Auto { .. } => ShadingMode::Flat.into(),
                     };
                     scene.force_shading(next);
                     eprintln!("shading: {}", next.name());

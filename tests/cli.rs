@@ -194,6 +194,18 @@ fn info_reports_triangles_lights_and_culling() {
 }
 
 #[test]
+fn info_shows_what_shading_auto_chose() {
+    let o = kappa(&["info", "assets/scenes/showcase.toml", "--shading", "auto"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let s = text(&o.stdout);
+    assert!(s.contains("auto shading: 6"), "{s}");
+    assert!(s.contains("(estimated error flat"), "{s}");
+    let o = kappa(&["info", "assets/scenes/showcase.toml", "--shading", "gouraud"]);
+    let s = text(&o.stdout);
+    assert!(s.contains("shading: 0 flat, 6 gouraud, 0 phong") && !s.contains("auto shading"), "{s}");
+}
+
+#[test]
 fn info_lists_culled_draws_and_dropped_lights() {
     let dir = out_dir("info");
     let scene = dir.join("culled.toml");
@@ -363,7 +375,7 @@ fn bad_arguments_exit_non_zero_with_one_message() {
     );
     fails_with(
         &["render", "assets/scenes/showcase.toml", "-o", "x.png", "--shading", "toon"],
-        "invalid value 'toon' for '--shading <MODE>' [possible values: flat, gouraud, phong]",
+        "invalid value 'toon' for '--shading <MODE>' [possible values: flat, gouraud, phong, auto]",
     );
     fails_with(
         &["bench", "assets/scenes/showcase.toml", "--frames", "0"],

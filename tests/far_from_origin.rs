@@ -43,7 +43,7 @@ fn scene_frame(o: f64) -> Frame {
     let mut scene = Scene::new();
     let at = |x: f64, y: f64, z: f64| Transform::from_translation(DVec3::new(o + x, y, o + z));
     let sphere = MeshHandle::new(shapes::uv_sphere(1.0, 48, 24));
-    scene.world.spawn((sphere, at(0.0, 0.0, 0.0), shiny(), kappa::scene::Shading(ShadingMode::Phong)));
+    scene.world.spawn((sphere, at(0.0, 0.0, 0.0), shiny(), kappa::scene::Shading::fixed(ShadingMode::Phong)));
     scene.world.spawn((LightSource(Light::point(Vec3::ZERO, Vec3::ONE, 1.0)), at(2.0, 3.0, 4.0)));
     let camera = Camera { eye: Vec3::ZERO, target: Vec3::NEG_Z, ..Camera::default() };
     scene.world.spawn((camera, at(0.0, 0.0, 4.0)));

@@ -10,8 +10,9 @@ use glam::{DMat4, DVec3, Quat, Vec3};
 use hecs::{Entity, World};
 use lighting_math::Light;
 use material::{Mesh, MeshError, ShadingMode};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
+use crate::auto_shading::{MeshStats, ShadingChoice};
 use crate::bounds::Aabb;
 
 /// A local transform: translation, rotation and scale, composed as `T·R·S` (a point maps as
@@ -117,12 +118,14 @@ pub fn set_parent(world: &mut World, child: Entity, parent: Entity) -> Result<()
 pub struct GlobalTransform(pub DMat4);
 
 /// A shared mesh with its model-space bounding box and its validity, computed once (the mesh
-/// behind the `Arc` cannot change).
+/// behind the `Arc` cannot change), and the measures `mode = "auto"` needs, computed the first
+/// time a draw of it is shaded `auto` and shared by every clone of the handle.
 #[derive(Clone, Debug)]
 pub struct MeshHandle {
     mesh: Arc<Mesh>,
     bounds: Option<Aabb>,
     validity: Result<(), MeshError>,
+    stats: Arc<OnceLock<MeshStats>>,
 }
 
 impl MeshHandle {
@@ -135,7 +138,7 @@ impl MeshHandle {
     pub fn from_arc(mesh: Arc<Mesh>) -> MeshHandle {
         let bounds = Aabb::of_points(&mesh.positions);
         let validity = mesh.validate();
-        MeshHandle { mesh, bounds, validity }
+        MeshHandle { mesh, bounds, validity, stats: Arc::default() }
     }
 
     /// The mesh.
@@ -152,6 +155,12 @@ impl MeshHandle {
     pub fn validity(&self) -> &Result<(), MeshError> {
         &self.validity
     }
+
+    /// The camera-independent measures of the mesh that [`crate::auto_shading`] reads, measured
+    /// on the first call (one pass over the triangles) and cached.
+    pub fn stats(&self) -> &MeshStats {
+        self.stats.get_or_init(|| MeshStats::of(&self.mesh))
+    }
 }
 
 /// A light, given in the entity's local space: positions and directions are transformed by the
@@ -159,9 +168,36 @@ impl MeshHandle {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LightSource(pub Light);
 
-/// A per-object shading mode, overriding the frame's default.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Shading(pub ShadingMode);
+/// A per-object shading choice, overriding the frame's default: a fixed mode, or
+/// [`ShadingChoice::Auto`], resolved per frame by the lighting system (see
+/// [`crate::auto_shading`]). `Shading::from(ShadingMode::Flat)` or [`Shading::fixed`] for a
+/// fixed mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shading(pub ShadingChoice);
+
+impl Shading {
+    /// Always `mode`.
+    pub const fn fixed(mode: ShadingMode) -> Shading {
+        Shading(ShadingChoice::Fixed(mode))
+    }
+
+    /// The cheapest mode within `max_error` (a fraction of full scale; see [`crate::auto_shading`]).
+    pub const fn auto(max_error: f32) -> Shading {
+        Shading(ShadingChoice::Auto { max_error })
+    }
+}
+
+impl From<ShadingMode> for Shading {
+    fn from(mode: ShadingMode) -> Shading {
+        Shading::fixed(mode)
+    }
+}
+
+impl From<ShadingChoice> for Shading {
+    fn from(choice: ShadingChoice) -> Shading {
+        Shading(choice)
+    }
+}
 
 /// A human-readable name, used in reports.
 #[derive(Clone, Debug, PartialEq, Eq)]

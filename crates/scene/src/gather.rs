@@ -10,14 +10,15 @@ use hecs::{Entity, World};
 use lighting_math::{Light, LightKind, LightingOptions};
 use material::{Camera, Draw, EyeSpace, Frame, Material, Output, ShadingMode};
 
+use crate::auto_shading::{DrawContext, MeshStats, ShadingChoice, estimate};
 use crate::bounds::{Aabb, Frustum};
 use crate::components::{
     ActiveCamera, FramingCamera, GlobalTransform, LightSource, MeshHandle, Name, Parent, Shading, Transform,
 };
-use crate::report::{GatherReport, LightCounts, Skipped};
+use crate::report::{AutoChoice, GatherReport, LightCounts, ShadingCounts, Skipped};
 
 /// The per-frame settings that are not components: output, reflection-model options, back-face
-/// culling and the default shading mode (the scene file's `[output]` and `[shading]`).
+/// culling and the default shading choice (the scene file's `[output]` and `[shading]`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FrameSettings {
     /// Image size, background, encoding.
@@ -26,8 +27,10 @@ pub struct FrameSettings {
     pub lighting: LightingOptions,
     /// Skip clockwise triangles.
     pub cull_back_faces: bool,
-    /// The shading mode of draws without a [`Shading`] component.
-    pub shading: ShadingMode,
+    /// The shading of draws without a [`Shading`] component: a fixed mode
+    /// (`ShadingMode::Flat.into()`) or [`ShadingChoice::Auto`], resolved per draw when the frame
+    /// is gathered (see [`crate::auto_shading`]).
+    pub shading: ShadingChoice,
 }
 
 fn name_of(world: &World, e: Entity) -> String {
@@ -55,6 +58,11 @@ impl Notes<'_> {
             List::Dropped => r.dropped_lights.push(s),
             List::Invalid => r.invalid.push(s),
         }
+    }
+
+    fn auto(&mut self, world: &World, entity: Entity, choice: impl FnOnce(String) -> AutoChoice) {
+        let Some(r) = self.0.as_deref_mut() else { return };
+        r.auto.push(choice(name_of(world, entity)));
     }
 }
 
@@ -109,8 +117,11 @@ fn light_to_eye(light: &Light, m: DMat4, space: &EyeSpace) -> Light {
 }
 
 struct Visible {
+    entity: Entity,
     draw: Draw,
     bounds: Aabb,
+    /// `Auto`'s bound and the mesh's measures, for a draw shaded `auto`.
+    auto: Option<(f32, MeshStats)>,
 }
 
 fn gather_draws(
@@ -141,13 +152,18 @@ fn gather_draws(
             notes.skip(world, e, List::Culled, || "outside the view frustum".into());
             continue;
         }
+        let (mode, auto) = match shading.map_or(settings.shading, |s| s.0) {
+            ShadingChoice::Fixed(mode) => (mode, None),
+            // Resolved once the lights are gathered (see `resolve_auto`).
+            ShadingChoice::Auto { max_error } => (ShadingMode::Phong, Some((max_error, *handle.stats()))),
+        };
         let draw = Draw {
             mesh: handle.mesh().clone(),
             transform: m,
             material: mat.copied().unwrap_or_default(),
-            shading: shading.map_or(settings.shading, |s| s.0),
+            shading: mode,
         };
-        visible.push(Visible { draw, bounds });
+        visible.push(Visible { entity: e, draw, bounds, auto });
     }
     visible
 }
@@ -197,15 +213,46 @@ pub fn gather_frame_report(world: &World, settings: &FrameSettings) -> (Frame, G
     report.draws = frame.draws.len();
     report.triangles = frame.draws.iter().map(|d| d.mesh.triangle_count()).sum();
     report.lights = LightCounts::of(&frame.lights);
+    report.shading = ShadingCounts::of(frame.draws.iter().map(|d| d.shading));
     (frame, report)
+}
+
+/// Gives every draw shaded `auto` the cheapest mode its estimate allows (in place; no
+/// allocation but the report's).
+fn resolve_auto(
+    world: &World,
+    settings: &FrameSettings,
+    (camera, lights): (&Camera, &[Light]),
+    visible: &mut [Visible],
+    notes: &mut Notes,
+) {
+    for v in visible.iter_mut() {
+        let Some((max_error, stats)) = &v.auto else { continue };
+        let ctx = DrawContext {
+            stats,
+            transform: v.draw.transform,
+            bounds: v.bounds,
+            material: &v.draw.material,
+            lights,
+            lighting: &settings.lighting,
+            camera,
+            output: &settings.output,
+        };
+        let est = estimate(&ctx);
+        let mode = est.choose(*max_error);
+        v.draw.shading = mode;
+        let max_error = *max_error;
+        notes.auto(world, v.entity, |name| AutoChoice { entity: v.entity, name, mode, max_error, estimate: est });
+    }
 }
 
 fn gather(world: &World, settings: &FrameSettings, mut notes: Notes) -> (Frame, Option<Entity>) {
     let (camera, origin, cam_entity) = gather_camera(world);
     let space = EyeSpace { origin };
     let frustum = Frustum::from_view_projection(camera.view_projection(settings.output.aspect()));
-    let visible = gather_draws(world, settings, (&frustum, &space), &mut notes);
+    let mut visible = gather_draws(world, settings, (&frustum, &space), &mut notes);
     let lights = gather_lights(world, &visible, &space, &mut notes);
+    resolve_auto(world, settings, (&camera, &lights), &mut visible, &mut notes);
     let draws: Vec<Draw> = visible.into_iter().map(|v| v.draw).collect();
     let frame = Frame {
         camera,

@@ -3,11 +3,12 @@
 //!
 //! - [`components`]: [`Transform`] (local TRS) with a [`Parent`] hierarchy, [`GlobalTransform`],
 //!   [`MeshHandle`] (a shared `Arc<Mesh>`), [`material::Material`], [`LightSource`] (a light in
-//!   local space), [`material::Camera`], [`Shading`] (per-object shading mode).
+//!   local space), [`material::Camera`], [`Shading`] (per-object shading mode, or `auto`).
 //! - Systems, plain functions over a [`hecs::World`]: [`propagate_transforms`], then
 //!   [`gather_frame`], which gathers the lights in world space and the draws inside the view
 //!   frustum into a [`material::Frame`] for any backend, dropping lights whose range reaches no
-//!   visible draw; [`gather_frame_report`] also reports what it gathered and skipped
+//!   visible draw, and resolving `auto` shading ([`auto_shading`]) to the cheapest mode within
+//!   an error bound; [`gather_frame_report`] also reports what it gathered and skipped
 //!   ([`GatherReport`]), at a cost [`gather_frame`] does not pay.
 //! - Loading: [`gltf`] (glTF 2.0, `.gltf` and `.glb`), [`scene_file`] (the scene-file format,
 //!   documented there), [`Scene`] (either, plus the settings of the frame).
@@ -52,6 +53,7 @@
 pub use glam;
 pub use hecs;
 
+pub mod auto_shading;
 pub mod bounds;
 pub mod components;
 pub mod error;
@@ -64,6 +66,7 @@ pub mod scene;
 pub mod scene_file;
 pub mod spawn;
 
+pub use auto_shading::{DEFAULT_MAX_ERROR, Estimate, MeshStats, ShadingChoice};
 pub use bounds::{Aabb, Frustum};
 pub use components::{
     ActiveCamera, FramingCamera, GlobalTransform, HierarchyError, LightSource, MeshHandle, Name, Parent, Shading,
@@ -74,7 +77,7 @@ pub use gather::{FrameSettings, build_frame, build_frame_report, gather_frame, g
 pub use gltf::{GltfAsset, GltfReport, load_gltf, load_gltf_slice, load_gltf_slice_with, load_gltf_with};
 pub use limits::Limits;
 pub use propagate::{HierarchyReport, propagate_transforms};
-pub use report::{GatherReport, LightCounts, Skipped};
+pub use report::{AutoChoice, GatherReport, LightCounts, ShadingCounts, Skipped};
 pub use scene::{CameraSource, LoadReport, Scene, default_lights, frame_bounds};
 pub use scene_file::{SceneFile, parse_scene, parse_scene_with};
 pub use spawn::{SpawnOptions, spawn_asset};

@@ -2,7 +2,10 @@
 
 use hecs::Entity;
 use lighting_math::{Light, LightKind};
+use material::ShadingMode;
 use std::fmt;
+
+use crate::auto_shading::Estimate;
 
 /// Lights counted by kind.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -52,6 +55,73 @@ impl fmt::Display for LightCounts {
     }
 }
 
+/// Draws counted by the shading mode they are rendered with (after `auto` was resolved).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ShadingCounts {
+    /// Flat draws.
+    pub flat: usize,
+    /// Gouraud draws.
+    pub gouraud: usize,
+    /// Phong draws.
+    pub phong: usize,
+}
+
+impl ShadingCounts {
+    /// Counts `modes`.
+    pub fn of(modes: impl IntoIterator<Item = ShadingMode>) -> ShadingCounts {
+        let mut c = ShadingCounts::default();
+        for m in modes {
+            match m {
+                ShadingMode::Flat => c.flat += 1,
+                ShadingMode::Gouraud => c.gouraud += 1,
+                ShadingMode::Phong => c.phong += 1,
+            }
+        }
+        c
+    }
+}
+
+impl fmt::Display for ShadingCounts {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} flat, {} gouraud, {} phong", self.flat, self.gouraud, self.phong)
+    }
+}
+
+/// What `auto` chose for one draw, and the estimate it chose from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AutoChoice {
+    /// The entity drawn.
+    pub entity: Entity,
+    /// Its [`crate::Name`], or the entity id.
+    pub name: String,
+    /// The mode chosen.
+    pub mode: ShadingMode,
+    /// The bound it was chosen within (a fraction of full scale).
+    pub max_error: f32,
+    /// The estimated errors of flat and Gouraud.
+    pub estimate: Estimate,
+}
+
+impl fmt::Display for AutoChoice {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let e = &self.estimate;
+        write!(
+            f,
+            "{}: {} (estimated error flat {:.2}/255, gouraud {:.2}/255, bound {:.2}/255; triangles up to {:.1} px",
+            self.name,
+            self.mode.name(),
+            e.flat * 255.0,
+            e.gouraud * 255.0,
+            self.max_error * 255.0,
+            e.triangle_px
+        )?;
+        if let Some(h) = e.highlight_triangles {
+            write!(f, "; highlight half-width {h:.1} triangles")?;
+        }
+        write!(f, ")")
+    }
+}
+
 /// An entity the lighting system left out, and why.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Skipped {
@@ -64,7 +134,7 @@ pub struct Skipped {
 }
 
 /// What [`crate::gather_frame`] put into the frame and what it left out.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct GatherReport {
     /// The camera entity used (`None`: no camera in the world, the default camera was used).
     pub camera: Option<Entity>,
@@ -74,6 +144,10 @@ pub struct GatherReport {
     pub triangles: usize,
     /// Lights in the frame, by kind.
     pub lights: LightCounts,
+    /// Draws in the frame by the mode they are shaded with (`auto` resolved).
+    pub shading: ShadingCounts,
+    /// What `auto` chose for each draw shaded `auto`, in the frame's draw order.
+    pub auto: Vec<AutoChoice>,
     /// Draws outside the view frustum.
     pub culled_draws: Vec<Skipped>,
     /// Lights whose range reaches no visible draw.
@@ -88,6 +162,13 @@ impl fmt::Display for GatherReport {
         writeln!(f, "draws: {}", self.draws)?;
         writeln!(f, "triangles: {}", self.triangles)?;
         writeln!(f, "lights: {}", self.lights)?;
+        writeln!(f, "shading: {}", self.shading)?;
+        if !self.auto.is_empty() {
+            writeln!(f, "auto shading: {}", self.auto.len())?;
+            for a in &self.auto {
+                writeln!(f, "  {a}")?;
+            }
+        }
         writeln!(f, "culled draws: {}", self.culled_draws.len())?;
         for s in &self.culled_draws {
             writeln!(f, "  {}: {}", s.name, s.reason)?;

@@ -303,9 +303,11 @@ impl Scene {
         self.reframe();
     }
 
-    /// Shades every draw with `mode`: sets the default and removes per-object overrides.
-    pub fn force_shading(&mut self, mode: material::ShadingMode) {
-        self.settings.shading = mode;
+    /// Shades every draw with `mode` (a [`material::ShadingMode`] or a
+    /// [`crate::ShadingChoice`], `auto` included): sets the default and removes per-object
+    /// overrides.
+    pub fn force_shading(&mut self, mode: impl Into<crate::ShadingChoice>) {
+        self.settings.shading = mode.into();
         let with: Vec<hecs::Entity> =
             self.world.query::<(hecs::Entity, &crate::Shading)>().iter().map(|(e, _)| e).collect();
         for e in with {

@@ -1,7 +1,9 @@
 //! Putting a loaded glTF asset into a world.
 
 use hecs::{Entity, World};
-use material::{Material, ShadingMode};
+use material::Material;
+
+use crate::auto_shading::ShadingChoice;
 
 use crate::components::{LightSource, Name, Parent, Shading, Transform};
 use crate::gltf::GltfAsset;
@@ -11,8 +13,8 @@ use crate::gltf::GltfAsset;
 pub struct SpawnOptions {
     /// Replaces every primitive's material.
     pub material: Option<Material>,
-    /// Gives every primitive this shading mode.
-    pub shading: Option<ShadingMode>,
+    /// Gives every primitive this shading (a fixed mode or `auto`).
+    pub shading: Option<ShadingChoice>,
 }
 
 /// Spawns `asset` under a new root entity with transform `root` and returns the root.

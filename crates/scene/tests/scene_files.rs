@@ -248,7 +248,7 @@ fn object_transform_fields() {
     let o = &s.objects[0];
     assert_eq!(
         (o.transform.translation, o.transform.scale, o.shading),
-        (glam::DVec3::new(1.0, 2.0, 3.0), Vec3::splat(2.0), Some(ShadingMode::Flat))
+        (glam::DVec3::new(1.0, 2.0, 3.0), Vec3::splat(2.0), Some(ShadingMode::Flat.into()))
     );
     // Translations are kept in f64: far from the origin, a fraction of a unit survives.
     let s = parse("[[object]]\nmesh = \"a.glb\"\ntranslation = [10000000.25, 0, -10000000.5]");

@@ -94,9 +94,14 @@ fn cycles_are_refused_by_set_parent_and_detected_by_propagation() {
 fn draws_carry_world_transform_material_and_shading() {
     let mut w = world();
     let jade = Material::preset("jade").unwrap();
-    let a = w.spawn((tri(), Transform::from_translation(Vec3::new(0.5, 0.0, 0.0)), jade, Shading(ShadingMode::Flat)));
+    let a = w.spawn((
+        tri(),
+        Transform::from_translation(Vec3::new(0.5, 0.0, 0.0)),
+        jade,
+        Shading::fixed(ShadingMode::Flat),
+    ));
     w.spawn((tri(),)); // no transform: identity; no material: the default; no shading: the frame's
-    let settings = FrameSettings { shading: ShadingMode::Gouraud, ..Default::default() };
+    let settings = FrameSettings { shading: ShadingMode::Gouraud.into(), ..Default::default() };
     let (frame, report) = build_frame_report(&mut w, &settings);
     assert_eq!((report.draws, report.triangles), (2, 2));
     // The frame is in eye space: the camera's eye (0, 0, 5) at its origin.

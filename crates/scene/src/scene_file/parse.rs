@@ -3,6 +3,8 @@
 use glam::{Quat, Vec3};
 use lighting_math::{Attenuation, Cone, Light, LightKind, LightingOptions, Specular, TermSet, Viewer};
 use material::{Camera, Encoding, Material, Output, ShadingMode};
+
+use crate::auto_shading::{DEFAULT_MAX_ERROR, ShadingChoice};
 use std::path::{Path, PathBuf};
 
 use super::fields::{Fields, Spans};
@@ -24,8 +26,8 @@ pub struct ObjectDesc {
     pub mesh_at: Option<Location>,
     /// `world = T·R·S·node`.
     pub transform: Transform,
-    /// The per-object shading mode.
-    pub shading: Option<ShadingMode>,
+    /// The per-object shading mode (`auto` with `[shading].max_error`).
+    pub shading: Option<ShadingChoice>,
     /// `[object.material]`: replaces every primitive's material.
     pub material: Option<Material>,
 }
@@ -41,16 +43,29 @@ pub struct SceneFile {
     pub lighting: LightingOptions,
     /// `[shading].cull_back_faces`.
     pub cull_back_faces: bool,
-    /// `[shading].mode`.
-    pub shading: ShadingMode,
+    /// `[shading].mode` (`auto` with `[shading].max_error`).
+    pub shading: ShadingChoice,
     /// `[[light]]`, in world space.
     pub lights: Vec<Light>,
     /// `[[object]]`.
     pub objects: Vec<ObjectDesc>,
 }
 
-const SHADING_MODES: &[(&str, ShadingMode)] =
-    &[("flat", ShadingMode::Flat), ("gouraud", ShadingMode::Gouraud), ("phong", ShadingMode::Phong)];
+/// The shading modes by name; `auto`'s bound is filled in from `[shading].max_error`.
+const SHADING_MODES: &[(&str, ShadingChoice)] = &[
+    ("flat", ShadingChoice::Fixed(ShadingMode::Flat)),
+    ("gouraud", ShadingChoice::Fixed(ShadingMode::Gouraud)),
+    ("phong", ShadingChoice::Fixed(ShadingMode::Phong)),
+    ("auto", ShadingChoice::AUTO),
+];
+
+/// `auto` with the bound `max_error`; a fixed mode as it is.
+fn with_bound(choice: ShadingChoice, max_error: f32) -> ShadingChoice {
+    match choice {
+        ShadingChoice::Auto { .. } => ShadingChoice::Auto { max_error },
+        fixed => fixed,
+    }
+}
 
 /// Parses scene-file text; `file` names it in errors and anchors relative mesh paths. Within
 /// the default [`Limits`].
@@ -76,9 +91,9 @@ pub fn parse_scene_with(text: &str, file: &Path, limits: &Limits) -> Result<Scen
         Some(t) => output(t, limits)?,
         None => Output::default(),
     };
-    let (lighting, cull_back_faces, shading) = match root.table("shading")? {
+    let (lighting, cull_back_faces, shading, max_error) = match root.table("shading")? {
         Some(t) => shading(t)?,
-        None => (LightingOptions::default(), false, ShadingMode::Phong),
+        None => (LightingOptions::default(), false, ShadingChoice::default(), DEFAULT_MAX_ERROR),
     };
     let light_tables = root.tables("light")?;
     if let Err(r) = Limits::check("lights", "lights", light_tables.len() as u64, limits.lights) {
@@ -86,7 +101,8 @@ pub fn parse_scene_with(text: &str, file: &Path, limits: &Limits) -> Result<Scen
     }
     let lights = light_tables.into_iter().map(light).collect::<Result<Vec<_>, _>>()?;
     let dir = file.parent().unwrap_or(Path::new(""));
-    let objects = root.tables("object")?.into_iter().map(|t| object(t, dir)).collect::<Result<Vec<_>, _>>()?;
+    let objects =
+        root.tables("object")?.into_iter().map(|t| object(t, dir, max_error)).collect::<Result<Vec<_>, _>>()?;
     root.finish()?;
     Ok(SceneFile { camera, output, lighting, cull_back_faces, shading, lights, objects })
 }
@@ -136,8 +152,15 @@ fn output(mut t: Fields, limits: &Limits) -> Result<Output, LoadError> {
     Ok(Output { width, height, background, encoding, extras: Default::default() })
 }
 
-fn shading(mut t: Fields) -> Result<(LightingOptions, bool, ShadingMode), LoadError> {
-    let mode = t.choice("mode", SHADING_MODES)?.unwrap_or(ShadingMode::Phong);
+fn shading(mut t: Fields) -> Result<(LightingOptions, bool, ShadingChoice, f32), LoadError> {
+    let max_error = t.f32("max_error")?.unwrap_or(DEFAULT_MAX_ERROR);
+    if !(max_error > 0.0 && max_error <= 1.0) {
+        return Err(t.error(
+            "max_error",
+            format!("{max_error} is not in (0, 1] (a fraction of full scale: 1/255 ≈ 0.0039 is one 8-bit step)"),
+        ));
+    }
+    let mode = with_bound(t.choice("mode", SHADING_MODES)?.unwrap_or_default(), max_error);
     let specular = t.choice("specular", &[("phong", Specular::Phong), ("blinn", Specular::Blinn)])?.unwrap_or_default();
     let viewer = t.choice("viewer", &[("local", Viewer::Local), ("infinite", Viewer::Infinite)])?.unwrap_or_default();
     let two_sided = t.bool("two_sided")?.unwrap_or(false);
@@ -152,7 +175,7 @@ fn shading(mut t: Fields) -> Result<(LightingOptions, bool, ShadingMode), LoadEr
     };
     t.finish()?;
     let opts = LightingOptions { specular, viewer, two_sided, global_ambient, terms };
-    Ok((opts, cull, mode))
+    Ok((opts, cull, mode, max_error))
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -252,7 +275,7 @@ fn cone(t: &mut Fields) -> Result<Cone, LoadError> {
     Ok(Cone::Classic { cutoff_deg, exponent })
 }
 
-fn object(mut t: Fields, dir: &Path) -> Result<ObjectDesc, LoadError> {
+fn object(mut t: Fields, dir: &Path, max_error: f32) -> Result<ObjectDesc, LoadError> {
     let mesh = t.string("mesh")?.ok_or_else(|| t.error("mesh", "required field is missing"))?;
     if mesh.is_empty() {
         return Err(t.error("mesh", "is empty"));
@@ -265,7 +288,7 @@ fn object(mut t: Fields, dir: &Path) -> Result<ObjectDesc, LoadError> {
     if scale.abs().min_element() == 0.0 {
         return Err(t.error("scale", format!("{scale} has a zero component")));
     }
-    let shading = t.choice("shading", SHADING_MODES)?;
+    let shading = t.choice("shading", SHADING_MODES)?.map(|c| with_bound(c, max_error));
     let material = match t.table("material")? {
         Some(m) => Some(material(m)?),
         None => None,
