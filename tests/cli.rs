@@ -535,9 +535,10 @@ fn report_speed_vs_error_writes_its_csv_table_and_plot() {
     assert!(o.status.success(), "{}", text(&o.stderr));
     let csv = std::fs::read_to_string(out.join("speed-vs-error.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().skip(1).collect();
-    // 14 scenes × 3 shadings × 2 specular models × the paths (CPU f32 and f64, wgpu when present).
+    // 14 scenes × 4 shadings (auto too) × 2 specular models × the paths (CPU f32 and f64, wgpu
+    // when present).
     let paths = if cfg!(feature = "wgpu") && !text(&o.stderr).contains("no wgpu path") { 3 } else { 2 };
-    assert_eq!(rows.len(), 14 * 3 * 2 * paths, "{csv}");
+    assert_eq!(rows.len(), 14 * 4 * 2 * paths, "{csv}");
     for row in &rows {
         let f: Vec<&str> = row.split(',').collect();
         assert_eq!(f.len(), 10, "{row}");
@@ -552,6 +553,7 @@ fn report_speed_vs_error_writes_its_csv_table_and_plot() {
     assert!(flip_of("sphere-16", "gouraud") > flip_of("sphere-256", "phong"), "{csv}");
     let md = std::fs::read_to_string(out.join("speed-vs-error.md")).unwrap();
     assert!(md.contains("★") && md.contains("| cpu-f32 phong phong |") && md.contains("## Tessellation"), "{md}");
+    assert!(md.contains("| cpu-f32 auto phong |") && md.contains("## auto against the fixed modes"), "{md}");
     let svg = std::fs::read_to_string(out.join("speed-vs-error.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("cpu-f32 gouraud phong"), "{}", &svg[..svg.len().min(200)]);
 }

@@ -4,7 +4,8 @@
 //!
 //! - **Scenes**: the benchmark scenes (`assets/bench/`), the showcase, a real glTF model, and
 //!   one sphere at three tessellation levels (whose reference is the finest level's).
-//! - **Configurations**: flat, Gouraud and Phong shading × Phong and Blinn specular × each path:
+//! - **Configurations**: flat, Gouraud, Phong and `auto` shading (at its default bound, 1/255)
+//!   × Phong and Blinn specular × each path:
 //!   raster-cpu's `f32` fast path, its `f64` path (`raster_cpu::render_reference`), and
 //!   render-wgpu where it is compiled in and has an adapter.
 //! - **Reference**: the same scene (the finest mesh of a family), per-pixel, in `f64`, at 4×4
@@ -22,7 +23,7 @@ mod write;
 
 use kappa::lighting_math::Specular;
 use kappa::material::{Rendered, ShadingMode};
-use kappa::scene::Scene;
+use kappa::scene::{Scene, ShadingChoice};
 use kappa::{Backend, BackendChoice, Error, select_backend};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -37,7 +38,7 @@ const SUPERSAMPLE: u32 = 4;
 pub struct Row {
     pub scene: String,
     pub path: &'static str,
-    pub shading: ShadingMode,
+    pub shading: ShadingChoice,
     pub specular: Specular,
     pub ms: f64,
     pub errors: Errors,
@@ -73,7 +74,12 @@ fn paths() -> Vec<(&'static str, RenderPath)> {
     out
 }
 
-const SHADINGS: [ShadingMode; 3] = [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong];
+const SHADINGS: [ShadingChoice; 4] = [
+    ShadingChoice::Fixed(ShadingMode::Flat),
+    ShadingChoice::Fixed(ShadingMode::Gouraud),
+    ShadingChoice::Fixed(ShadingMode::Phong),
+    ShadingChoice::AUTO,
+];
 const SPECULARS: [Specular; 2] = [Specular::Phong, Specular::Blinn];
 
 /// Runs the report and writes its files; returns the rows.
@@ -94,7 +100,7 @@ pub fn run(opts: &Options) -> Result<Vec<Row>, Error> {
             bar.inc(1);
             for (name, path) in paths.iter_mut() {
                 for shading in SHADINGS {
-                    bar.set_message(format!("{} {name} {shading:?} {specular:?}", s.name));
+                    bar.set_message(format!("{} {name} {} {specular:?}", s.name, write::shading_name(shading)));
                     let mut scene = (s.build)()?;
                     configure(&mut scene, shading, specular, opts.size);
                     let (ms, image) = time(&mut scene, path, opts.frames)?;
@@ -110,7 +116,7 @@ pub fn run(opts: &Options) -> Result<Vec<Row>, Error> {
     Ok(rows)
 }
 
-fn configure(scene: &mut Scene, shading: ShadingMode, specular: Specular, (w, h): (u32, u32)) {
+fn configure(scene: &mut Scene, shading: ShadingChoice, specular: Specular, (w, h): (u32, u32)) {
     scene.set_size(w, h);
     scene.force_shading(shading);
     scene.settings.lighting.specular = specular;
@@ -120,7 +126,7 @@ fn configure(scene: &mut Scene, shading: ShadingMode, specular: Specular, (w, h)
 /// averaged in linear light, encoded to sRGB.
 fn reference(build: &scenes::Build, specular: Specular, (w, h): (u32, u32)) -> Result<Rendered, Error> {
     let mut scene = build()?;
-    configure(&mut scene, ShadingMode::Phong, specular, (w * SUPERSAMPLE, h * SUPERSAMPLE));
+    configure(&mut scene, ShadingMode::Phong.into(), specular, (w * SUPERSAMPLE, h * SUPERSAMPLE));
     scene.settings.output.extras.linear = true;
     let big = kappa::raster_cpu::render_reference(&scene.frame())?;
     Ok(metrics::downsample(&big, SUPERSAMPLE, scene.settings.output.encoding))

@@ -5,6 +5,7 @@ use super::{Options, Row};
 use kappa::Error;
 use kappa::lighting_math::Specular;
 use kappa::material::ShadingMode;
+use kappa::scene::ShadingChoice;
 use plotters::prelude::*;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -14,7 +15,7 @@ use std::path::Path;
 #[derive(Clone, Debug)]
 pub struct Summary {
     pub path: &'static str,
-    pub shading: ShadingMode,
+    pub shading: ShadingChoice,
     pub specular: Specular,
     /// Milliseconds per frame, summed over the scenes.
     pub ms: f64,
@@ -32,8 +33,18 @@ pub struct Summary {
     pub pareto: bool,
 }
 
-fn label(path: &str, shading: ShadingMode, specular: Specular) -> String {
-    format!("{path} {} {}", format!("{shading:?}").to_lowercase(), format!("{specular:?}").to_lowercase())
+/// `flat`, `gouraud`, `phong` or `auto`.
+pub fn shading_name(s: ShadingChoice) -> &'static str {
+    match s {
+        ShadingChoice::Fixed(ShadingMode::Flat) => "flat",
+        ShadingChoice::Fixed(ShadingMode::Gouraud) => "gouraud",
+        ShadingChoice::Fixed(ShadingMode::Phong) => "phong",
+        ShadingChoice::Auto { .. } => "auto",
+    }
+}
+
+fn label(path: &str, shading: ShadingChoice, specular: Specular) -> String {
+    format!("{path} {} {}", shading_name(shading), format!("{specular:?}").to_lowercase())
 }
 
 /// The rows grouped per configuration, the Pareto front marked.
@@ -96,7 +107,7 @@ fn csv_text(rows: &[Row]) -> String {
             "{},{},{},{},{:.3},{},{:.4},{},{:.2},{:.5}",
             r.scene,
             r.path,
-            format!("{:?}", r.shading).to_lowercase(),
+            shading_name(r.shading),
             format!("{:?}", r.specular).to_lowercase(),
             r.ms,
             e.max,
@@ -145,8 +156,61 @@ fn markdown(summary: &[Summary], rows: &[Row], opts: &Options) -> String {
             if x.pareto { "★" } else { "" }
         );
     }
+    auto_against_fixed(&mut s, rows);
     tessellation(&mut s, rows);
     s
+}
+
+/// Per scene (CPU f32, Phong specular): auto against each fixed mode. Auto is *wrong* where a
+/// faster fixed mode came as close to the reference (FLIP no higher: auto paid for nothing), or
+/// where it lost more than 1/255 of mean error against Phong shading (it saved too much).
+fn auto_against_fixed(s: &mut String, rows: &[Row]) {
+    let of = |scene: &str, shading: ShadingChoice| {
+        rows.iter()
+            .find(|r| r.scene == scene && r.path == "cpu-f32" && r.specular == Specular::Phong && r.shading == shading)
+    };
+    let scenes: std::collections::BTreeSet<&str> = rows.iter().map(|r| r.scene.as_str()).collect();
+    let _ = writeln!(s, "\n## auto against the fixed modes\n");
+    let _ = writeln!(
+        s,
+        "CPU f32, Phong specular. Time and FLIP of `auto` (bound 1/255) beside each fixed mode; *wrong* marks a \
+         faster fixed mode as close to the reference as auto (auto paid for nothing), or auto more than 1/255 \
+         of mean error behind Phong shading (it saved too much).\n"
+    );
+    let _ = writeln!(
+        s,
+        "| scene | auto ms | auto FLIP | flat ms / FLIP | gouraud ms / FLIP | phong ms / FLIP | auto saved vs phong | verdict |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---|");
+    for scene in scenes {
+        let fixed = [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong].map(|m| of(scene, m.into()));
+        let (Some(auto), [Some(flat), Some(gouraud), Some(phong)]) = (of(scene, ShadingChoice::AUTO), fixed) else {
+            continue;
+        };
+        let cheaper_as_good =
+            [flat, gouraud, phong].iter().any(|f| f.ms < auto.ms * 0.9 && f.errors.flip <= auto.errors.flip);
+        let lost = auto.errors.mean - phong.errors.mean > 1.0;
+        let verdict = if cheaper_as_good {
+            "wrong: a faster mode was as close"
+        } else if lost {
+            "wrong: too far from phong"
+        } else {
+            "ok"
+        };
+        let _ = writeln!(
+            s,
+            "| {scene} | {:.2} | {:.4} | {:.2} / {:.4} | {:.2} / {:.4} | {:.2} / {:.4} | {:+.0} % | {verdict} |",
+            auto.ms,
+            auto.errors.flip,
+            flat.ms,
+            flat.errors.flip,
+            gouraud.ms,
+            gouraud.errors.flip,
+            phong.ms,
+            phong.errors.flip,
+            (1.0 - auto.ms / phong.ms) * 100.0
+        );
+    }
 }
 
 /// The sphere at three tessellation levels against the finest level's reference (each path,
@@ -172,7 +236,7 @@ fn tessellation(s: &mut String, rows: &[Row]) {
             "| {} | {} | {} | {:.2} | {:.4} | {:.3} | {} | {} |",
             r.scene,
             r.path,
-            format!("{:?}", r.shading).to_lowercase(),
+            shading_name(r.shading),
             r.ms,
             e.flip,
             e.mean,
