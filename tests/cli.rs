@@ -69,7 +69,9 @@ fn render_writes_a_png_of_the_requested_size_with_lit_pixels() {
     assert_eq!(image::open(&out2).unwrap().to_rgb8().dimensions(), (640, 480));
 }
 
+#[cfg(feature = "cpu")]
 struct Encoded;
+#[cfg(feature = "cpu")]
 impl Encoded {
     fn bg(linear: f32) -> u8 {
         kappa::material::Encoding::Srgb.encode(linear)
