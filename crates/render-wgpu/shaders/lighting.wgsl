@@ -280,6 +280,9 @@ fn shade(sh: Shading, position: vec3<f32>, normal: vec3<f32>, back_facing: bool,
     var diffuse = vec3<f32>(0.0);
     var specular = vec3<f32>(0.0);
     let count = min(sh.light_count, arrayLength(&lights));
+    // As on the CPU: a material without specular colour gets no specular work at all, nor does
+    // a light without one (the term is exactly zero either way). Uniform per draw and per light.
+    let any_specular = any(s.specular != vec3<f32>(0.0));
     for (var i = 0u; i < count; i = i + 1u) {
         let light = lights[i];
         if light.kind == KIND_AMBIENT {
@@ -300,6 +303,9 @@ fn shade(sh: Shading, position: vec3<f32>, normal: vec3<f32>, back_facing: bool,
         let lit = ndl > 0.0 && nn.ok;
         let lambert = select(0.0, ndl, lit);
         diffuse = diffuse + light.diffuse * (weight * lambert);
+        if !any_specular || all(light.specular == vec3<f32>(0.0)) {
+            continue;
+        }
         var u = 1.0;
         if sh.specular_model == SPECULAR_BLINN {
             let hu = robust_normalize(l + e);
