@@ -139,3 +139,28 @@ fn image_side_and_pixels_bound_the_output() {
     assert!(Limits::default().set("image_side", u64::MAX).is_err());
     assert!(Limits::default().set("no_such_limit", 1).unwrap_err().contains("known: file_bytes"));
 }
+
+#[test]
+fn images_are_checked_from_their_headers_and_unreadable_ones_only_noted() {
+    // The embedded PNG of the corpus claims 100 000 × 100 000 pixels: refused from its header.
+    let huge = asset("broken/huge_image.gltf");
+    let e = Scene::load(&huge).err().unwrap();
+    expect_limit(&e, "image_pixels", "images[0]");
+    // Even at the highest limit allowed (the backends' own maximum, 2²⁶ pixels) it is refused.
+    let mut l = Limits::default();
+    assert!(l.set("image_pixels", material::MAX_IMAGE_PIXELS + 1).is_err());
+    l.image_pixels = material::MAX_IMAGE_PIXELS;
+    expect_limit(&Scene::load_with(&huge, &l).err().unwrap(), "image_pixels", "images[0]");
+    // A texture file that is missing, or whose URI would leave the folder, is noted, not fatal.
+    let text = std::fs::read_to_string(asset("broken/valid_triangle.gltf")).unwrap();
+    for uri in ["missing.png", "../../../etc/passwd"] {
+        let with = text.replacen(
+            "\"buffers\"",
+            &format!("\"images\": [{{\"uri\": \"{uri}\"}}], \"textures\": [{{\"source\": 0}}], \"buffers\""),
+            1,
+        );
+        let path = scene_file("texture.gltf", &with);
+        let asset = scene::load_gltf(&path).unwrap_or_else(|e| panic!("{uri}: {e}"));
+        assert!(asset.report.ignored.iter().any(|s| s.starts_with("images[0]: ")), "{:?}", asset.report.ignored);
+    }
+}

@@ -18,8 +18,9 @@ pub fn header_size(bytes: &[u8]) -> Option<(u32, u32)> {
     image::ImageReader::new(Cursor::new(bytes)).with_guessed_format().ok()?.into_dimensions().ok()
 }
 
-/// Checks every image's declared size against `limits`; images whose header cannot be read are
-/// noted in `unreadable` (textures are not drawn, so they are not an error).
+/// Checks every image's declared size against `limits`; images that cannot be read, or whose
+/// header is not understood, are noted in `unreadable` (textures are not drawn, so they are not
+/// an error).
 pub fn check(
     doc: &Document,
     buffers: &[Vec<u8>],
@@ -34,9 +35,15 @@ pub fn check(
                 let data = buffers.get(view.buffer().index()).map(Vec::as_slice).unwrap_or_default();
                 data.get(view.offset()..view.offset().saturating_add(view.length())).unwrap_or_default().to_vec()
             }
-            gltf::image::Source::Uri { uri, .. } => {
-                uri::resolve(uri, dir, HEADER_BYTES).map_err(|r| (ErrorKind::Gltf, place.clone(), r))?
-            }
+            // An image that cannot be read (missing, or a URI that would leave the folder, which
+            // is then not read at all) is not drawn anyway: noted, not an error.
+            gltf::image::Source::Uri { uri, .. } => match uri::resolve(uri, dir, HEADER_BYTES) {
+                Ok(bytes) => bytes,
+                Err(why) => {
+                    unreadable.push(format!("{place}: {why}"));
+                    continue;
+                }
+            },
         };
         match header_size(&bytes) {
             Some((w, h)) => {
