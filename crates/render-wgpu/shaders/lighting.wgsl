@@ -10,7 +10,9 @@
 // detected from their bits, so the result does not depend on how a driver treats NaN and ∞.
 //
 // This file is concatenated in front of render.wgsl and shade.wgsl; it declares the light buffer
-// at @group(0) @binding(1).
+// at @group(0) @binding(1). Each includer defines `fn light_index(list: LightList, i: u32) -> u32`,
+// the i-th light of a list: shade.wgsl has only full lists, render.wgsl also the per-tile lists
+// of the light-culling pass (cull.wgsl).
 
 const KIND_AMBIENT: u32 = 0u;
 const KIND_DIRECTIONAL: u32 = 1u;
@@ -102,6 +104,21 @@ struct Unit {
 }
 
 @group(0) @binding(1) var<storage, read> lights: array<LightRaw>;
+
+// The lights a point sums, in ascending index order: every light of the buffer (tiled false), or
+// the `count` indices at `base` of a tile's list (render.wgsl). A tile's list leaves out only
+// lights whose contribution is exactly zero there, so both sum the same non-zero terms in the
+// same order.
+struct LightList {
+    base: u32,
+    count: u32,
+    tiled: bool,
+}
+
+// Every light of the frame.
+fn full_list(sh: Shading) -> LightList {
+    return LightList(0u, min(sh.light_count, arrayLength(&lights)), false);
+}
 
 // Neither NaN nor ±∞, from the bits.
 fn is_finite_f(x: f32) -> bool {
@@ -268,6 +285,12 @@ fn cone(light: LightRaw, l: vec3<f32>) -> f32 {
 
 // lighting_math::equation::shade_point for one point, every light of the buffer.
 fn shade(sh: Shading, position: vec3<f32>, normal: vec3<f32>, back_facing: bool, s: SurfaceIn) -> Terms {
+    return shade_list(sh, position, normal, back_facing, s, full_list(sh));
+}
+
+// `shade` summing only the lights of `list`.
+fn shade_list(sh: Shading, position: vec3<f32>, normal: vec3<f32>, back_facing: bool, s: SurfaceIn, list: LightList)
+    -> Terms {
     let nn = robust_normalize(normal);
     let n = select(nn.v, -nn.v, sh.two_sided != 0u && back_facing);
     var e = sh.eye_backward;
@@ -279,12 +302,11 @@ fn shade(sh: Shading, position: vec3<f32>, normal: vec3<f32>, back_facing: bool,
     var ambient = sh.global_ambient;
     var diffuse = vec3<f32>(0.0);
     var specular = vec3<f32>(0.0);
-    let count = min(sh.light_count, arrayLength(&lights));
     // As on the CPU: a material without specular colour gets no specular work at all, nor does
     // a light without one (the term is exactly zero either way). Uniform per draw and per light.
     let any_specular = any(s.specular != vec3<f32>(0.0));
-    for (var i = 0u; i < count; i = i + 1u) {
-        let light = lights[i];
+    for (var i = 0u; i < list.count; i = i + 1u) {
+        let light = lights[light_index(list, i)];
         if light.kind == KIND_AMBIENT {
             ambient = ambient + light.ambient;
             continue;

@@ -22,9 +22,9 @@ const OUT_CLAMP_DECODE: u32 = 3u;
 struct FrameU {
     shading: Shading,
     output_mode: u32,
+    tiles_x: u32,
     pad0: u32,
     pad1: u32,
-    pad2: u32,
 }
 
 // Mirrors `render_wgpu::DrawRaw`.
@@ -45,6 +45,14 @@ struct DrawU {
 }
 
 @group(0) @binding(0) var<uniform> frame: FrameU;
+// The per-tile light lists of the culling pass (cull.wgsl, whose constants these mirror): per
+// tile of TILE_SIZE² pixels, a count (or TILE_OVERFLOW) and then up to TILE_MAX light indices.
+@group(0) @binding(2) var<storage, read> tile_lights: array<u32>;
+
+const TILE_SIZE: u32 = 16u;
+const TILE_STRIDE: u32 = 257u;
+const TILE_MAX: u32 = 256u;
+const TILE_OVERFLOW: u32 = 0xffffffffu;
 @group(1) @binding(0) var<uniform> draw: DrawU;
 // Nine floats per vertex: position, normal, colour (1, 1, 1 without vertex colours).
 @group(2) @binding(0) var<storage, read> vertices: array<f32>;
@@ -70,12 +78,38 @@ fn fetch(i: u32) -> Corner {
     return Corner(draw.model_to_clip * vec4<f32>(p, 1.0), world, normalize_or_zero(nm * n), t);
 }
 
+fn light_index(list: LightList, i: u32) -> u32 {
+    if list.tiled {
+        return tile_lights[list.base + i];
+    }
+    return i;
+}
+
+// The lights of the tile holding the pixel at `pixel` (framebuffer coordinates): its list when
+// the frame was culled and the tile did not overflow, else every light.
+fn tile_list(pixel: vec2<f32>) -> LightList {
+    let full = full_list(frame.shading);
+    if frame.tiles_x == 0u {
+        return full;
+    }
+    let t = vec2<u32>(max(pixel, vec2<f32>(0.0))) / TILE_SIZE;
+    let base = (t.y * frame.tiles_x + min(t.x, frame.tiles_x - 1u)) * TILE_STRIDE;
+    if base + TILE_STRIDE > arrayLength(&tile_lights) {
+        return full;
+    }
+    let n = tile_lights[base];
+    if n > TILE_MAX {
+        return full;
+    }
+    return LightList(base + 1u, n, true);
+}
+
 fn surface(tint: vec3<f32>) -> SurfaceIn {
     return SurfaceIn(draw.ambient, draw.diffuse * tint, draw.specular, draw.emissive, draw.shininess);
 }
 
-fn lit(world: vec3<f32>, normal: vec3<f32>, back_facing: bool, tint: vec3<f32>) -> vec3<f32> {
-    return sum_terms(shade(frame.shading, world, normal, back_facing, surface(tint)), frame.shading.terms);
+fn lit(world: vec3<f32>, normal: vec3<f32>, back_facing: bool, tint: vec3<f32>, list: LightList) -> vec3<f32> {
+    return sum_terms(shade_list(frame.shading, world, normal, back_facing, surface(tint), list), frame.shading.terms);
 }
 
 fn srgb(c: f32) -> f32 {
@@ -125,10 +159,12 @@ fn cs_flat(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups
     let normal = select(cross_n, -cross_n, draw.mirrored != 0u);
     let centroid = (a.world + b.world + c.world) / 3.0;
     let tint = (a.tint + b.tint + c.tint) / 3.0;
-    let front = lit(centroid, normal, false, tint);
+    // A triangle spans any number of tiles: flat lighting loops every light.
+    let all = full_list(frame.shading);
+    let front = lit(centroid, normal, false, tint, all);
     var back = front;
     if frame.shading.two_sided != 0u {
-        back = lit(centroid, normal, true, tint);
+        back = lit(centroid, normal, true, tint, all);
     }
     let o = (draw.flat_base + tri) * 2u;
     flat_write[o] = vec4<f32>(front, 0.0);
@@ -155,10 +191,13 @@ struct GouraudOut {
 @vertex
 fn vs_gouraud(@builtin(vertex_index) vi: u32) -> GouraudOut {
     let v = fetch(vi);
-    let front = lit(v.world, v.normal, false, v.tint);
+    // Lit per vertex, not per pixel (a vertex's triangles span any number of tiles): Gouraud
+    // lighting loops every light.
+    let all = full_list(frame.shading);
+    let front = lit(v.world, v.normal, false, v.tint, all);
     var back = front;
     if frame.shading.two_sided != 0u {
-        back = lit(v.world, v.normal, true, v.tint);
+        back = lit(v.world, v.normal, true, v.tint, all);
     }
     return GouraudOut(v.clip, front, back);
 }
@@ -183,7 +222,8 @@ fn vs_phong(@builtin(vertex_index) vi: u32) -> PhongOut {
 
 @fragment
 fn fs_phong(v: PhongOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
-    return output(lit(v.world, v.normal, !front_facing, v.tint));
+    // Per pixel: only the lights of the pixel's tile (the culling pass's list).
+    return output(lit(v.world, v.normal, !front_facing, v.tint, tile_list(v.clip.xy)));
 }
 
 // The depth pre-pass of Phong draws: the same clip position as vs_phong (@invariant), so that

@@ -37,6 +37,11 @@ struct ComputeU {
 @group(0) @binding(2) var<storage, read> points: array<PointRaw>;
 @group(0) @binding(3) var<storage, read_write> results: array<TermsRaw>;
 
+// Points here always sum the full light list.
+fn light_index(list: LightList, i: u32) -> u32 {
+    return i;
+}
+
 @compute @workgroup_size(64)
 fn cs_shade(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;

@@ -1,6 +1,7 @@
 //! Per-frame GPU data: the frame uniform, the light buffer and the per-draw uniforms.
 
 use crate::GpuError;
+use crate::cull::TILE_STRIDE;
 use crate::layouts::{Layouts, PipelineKey};
 use crate::meshes::{MeshCache, check_storage};
 use crate::raw::{DrawRaw, FrameRaw, LIGHT_RAW_SIZE, LightRaw, OutputMode, ShadingRaw, to_raw};
@@ -33,6 +34,9 @@ pub(crate) struct FrameData {
     frame: wgpu::Buffer,
     lights: wgpu::Buffer,
     light_capacity: u64,
+    /// The per-tile light lists of the culling pass (`u32`s), and how many tiles they hold.
+    tiles: wgpu::Buffer,
+    tile_capacity: u64,
     draws: wgpu::Buffer,
     draw_capacity: u64,
     draw_stride: u64,
@@ -82,6 +86,7 @@ fn frame_group(
     layouts: &Layouts,
     frame: &wgpu::Buffer,
     lights: &wgpu::Buffer,
+    tiles: &wgpu::Buffer,
 ) -> wgpu::BindGroup {
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("kappa frame"),
@@ -89,6 +94,7 @@ fn frame_group(
         entries: &[
             wgpu::BindGroupEntry { binding: 0, resource: frame.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 1, resource: lights.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 2, resource: tiles.as_entire_binding() },
         ],
     })
 }
@@ -117,6 +123,7 @@ impl FrameData {
         let frame = buffer(device, "kappa frame", size_of::<FrameRaw>() as u64, wgpu::BufferUsages::UNIFORM);
         let lights = buffer(device, "kappa lights", LIGHT_RAW_SIZE, wgpu::BufferUsages::STORAGE);
         let draws = buffer(device, "kappa draws", draw_stride, wgpu::BufferUsages::UNIFORM);
+        let tiles = buffer(device, "kappa light tiles", TILE_STRIDE * 4, wgpu::BufferUsages::STORAGE);
         let flat = buffer(device, "kappa flat colours", FLAT_BYTES, wgpu::BufferUsages::STORAGE);
         let (flat_read_group, flat_write_group) = flat_groups(device, layouts, &flat);
         FrameData {
@@ -124,18 +131,22 @@ impl FrameData {
             flat_capacity: 1,
             flat_read_group,
             flat_write_group,
-            frame_group: frame_group(device, layouts, &frame, &lights),
+            frame_group: frame_group(device, layouts, &frame, &lights, &tiles),
             draw_group: draw_group(device, layouts, &draws),
             frame,
             lights,
             light_capacity: 1,
+            tiles,
+            tile_capacity: 1,
             draws,
             draw_capacity: 1,
             draw_stride,
         }
     }
 
-    /// Writes the lights (growing their buffer when needed) and the frame uniform.
+    /// Writes the lights (growing their buffer when needed) and the frame uniform; `tiles_x`
+    /// is the row length of this frame's tile light lists (0: none, every pixel loops every
+    /// light).
     pub fn write_frame(
         &mut self,
         device: &wgpu::Device,
@@ -143,6 +154,7 @@ impl FrameData {
         layouts: &Layouts,
         frame: &Frame,
         mode: OutputMode,
+        tiles_x: u32,
     ) -> Result<(), GpuError> {
         // In eye space, as every position the shaders see (material::EyeSpace).
         let space = EyeSpace::of(&frame.camera);
@@ -155,7 +167,7 @@ impl FrameData {
         })?;
         self.write_lights(device, queue, layouts, &lights)?;
         let shading = ShadingRaw::new(&frame.lighting, &space.camera(&frame.camera).lighting_eye(), count);
-        let raw = FrameRaw { shading, output_mode: mode as u32, pad: [0; 3] };
+        let raw = FrameRaw { shading, output_mode: mode as u32, tiles_x, pad: [0; 2] };
         queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&raw));
         Ok(())
     }
@@ -178,12 +190,27 @@ impl FrameData {
             let capacity = capacity.max(needed);
             self.lights = buffer(device, "kappa lights", capacity * LIGHT_RAW_SIZE, wgpu::BufferUsages::STORAGE);
             self.light_capacity = capacity;
-            self.frame_group = frame_group(device, layouts, &self.frame, &self.lights);
+            self.frame_group = frame_group(device, layouts, &self.frame, &self.lights, &self.tiles);
         }
         if !lights.is_empty() {
             queue.write_buffer(&self.lights, 0, bytemuck::cast_slice(lights));
         }
         Ok(())
+    }
+
+    /// Grows the tile-list buffer to hold `tiles` tiles (the caller checked the limits) and
+    /// returns it, for the culling pass to write.
+    pub fn ensure_tiles(&mut self, device: &wgpu::Device, layouts: &Layouts, tiles: u64) -> &wgpu::Buffer {
+        let needed = tiles.max(1);
+        if needed > self.tile_capacity {
+            let limits = device.limits();
+            let max = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / (TILE_STRIDE * 4);
+            let capacity = needed.next_power_of_two().min(max).max(needed);
+            self.tiles = buffer(device, "kappa light tiles", capacity * TILE_STRIDE * 4, wgpu::BufferUsages::STORAGE);
+            self.tile_capacity = capacity;
+            self.frame_group = frame_group(device, layouts, &self.frame, &self.lights, &self.tiles);
+        }
+        &self.tiles
     }
 
     /// The light buffer (shared with the compute pass).

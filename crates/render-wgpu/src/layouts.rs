@@ -25,7 +25,7 @@ const READ_ONLY: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { re
 /// The bind group layouts of the render pipelines.
 #[derive(Debug)]
 pub(crate) struct Layouts {
-    /// Group 0: the frame uniform and the lights.
+    /// Group 0: the frame uniform, the lights and the per-tile light lists.
     pub frame: wgpu::BindGroupLayout,
     /// Group 1: the per-draw uniform (dynamic offset).
     pub draw: wgpu::BindGroupLayout,
@@ -49,6 +49,7 @@ impl Layouts {
             entries: &[
                 entry(0, vf, wgpu::BufferBindingType::Uniform, false, size_of::<FrameRaw>() as u64),
                 entry(1, vf, READ_ONLY, false, 0),
+                entry(2, vf, READ_ONLY, false, 4),
             ],
         });
         let draw = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

@@ -66,6 +66,7 @@
 
 mod compute;
 mod context;
+mod cull;
 mod error;
 mod frame_data;
 mod layouts;

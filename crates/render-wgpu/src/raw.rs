@@ -177,8 +177,11 @@ pub struct FrameRaw {
     pub shading: ShadingRaw,
     /// An [`OutputMode`].
     pub output_mode: u32,
+    /// Light tiles per row of the frame's per-tile light lists; 0 when the frame has none (light
+    /// culling off, or no light to cull): every pixel then loops the full light list.
+    pub tiles_x: u32,
     /// Padding.
-    pub pad: [u32; 3],
+    pub pad: [u32; 2],
 }
 
 /// The per-draw uniform of the render shader (`DrawU` in render.wgsl).

@@ -3,6 +3,7 @@
 use crate::GpuError;
 use crate::compute::ShadePass;
 use crate::context::{Gpu, instance};
+use crate::cull::{CullPass, CullPlan};
 use crate::frame_data::{DrawCall, FrameData};
 use crate::layouts::{Layouts, PipelineKey, Pipelines};
 use crate::meshes::MeshCache;
@@ -25,6 +26,16 @@ pub struct Renderer {
     view_depth: Option<Depth>,
     pub(crate) shade_pass: Option<ShadePass>,
     last_read_back: u64,
+    /// Light culling per tile (on by default) and its pass, built on first use.
+    cull_lights: bool,
+    cull_pass: Option<CullPass>,
+}
+
+/// What [`Renderer::prepare`] leaves for [`Renderer::encode`].
+struct Prepared {
+    calls: Vec<DrawCall>,
+    /// The tiles of the light-culling pass, when this frame culls.
+    cull_tiles: Option<(u32, u32)>,
 }
 
 impl Renderer {
@@ -67,6 +78,8 @@ impl Renderer {
             view_depth: None,
             shade_pass: None,
             last_read_back: 0,
+            cull_lights: true,
+            cull_pass: None,
         })
     }
 
@@ -93,6 +106,15 @@ impl Renderer {
     /// The wgpu instance.
     pub fn instance(&self) -> &wgpu::Instance {
         &self.gpu.instance
+    }
+
+    /// Turns the culling of lights per 16×16-pixel tile on (the default) or off, as raster-cpu's
+    /// `Renderer::set_light_culling`. Culling leaves out of a tile only ranged lights that
+    /// contribute exactly zero to its pixels, so it changes no pixel: off, every Phong pixel
+    /// loops every light (a test's way to check exactly that). Flat and Gouraud lighting always
+    /// loop every light.
+    pub fn set_light_culling(&mut self, on: bool) {
+        self.cull_lights = on;
     }
 
     /// How many render pipelines have been built so far (each variant once).
@@ -125,7 +147,7 @@ impl Renderer {
         }
         let what = read_back(&frame.output);
         let mode = output_mode(what.format, frame.output.encoding);
-        let calls = self.prepare(frame, what.format, mode)?;
+        let prepared = self.prepare(frame, what.format, mode)?;
         let Some(target) = self.offscreen.as_mut() else {
             return Err(GpuError::Wgpu("no offscreen target".into()));
         };
@@ -138,7 +160,7 @@ impl Renderer {
         };
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
         let background = clear_color(frame.output.background, mode);
-        self.encode(&mut encoder, &calls, view, &target.depth.view, background);
+        self.encode(&mut encoder, &prepared, view, &target.depth.view, background);
         target.copy(&mut encoder, what);
         self.gpu.queue.submit([encoder.finish()]);
         self.last_read_back = target.read_into(&self.gpu, what, out)?;
@@ -175,12 +197,12 @@ impl Renderer {
         if self.view_depth.as_ref().is_none_or(|d| d.size != size) {
             self.view_depth = Some(Depth::new(&self.gpu.device, size.0, size.1, false));
         }
-        let calls = self.prepare(frame, format, mode)?;
+        let prepared = self.prepare(frame, format, mode)?;
         let Some(depth) = self.view_depth.as_ref() else {
             return Err(GpuError::Wgpu("no depth target".into()));
         };
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
-        self.encode(&mut encoder, &calls, view, &depth.view, clear_color(frame.output.background, mode));
+        self.encode(&mut encoder, &prepared, view, &depth.view, clear_color(frame.output.background, mode));
         self.gpu.queue.submit([encoder.finish()]);
         self.meshes.prune();
         self.gpu.take_errors()
@@ -200,14 +222,18 @@ impl Renderer {
     }
 
     /// Uploads everything `frame` needs and builds missing pipelines.
-    fn prepare(
-        &mut self,
-        frame: &Frame,
-        format: wgpu::TextureFormat,
-        mode: OutputMode,
-    ) -> Result<Vec<DrawCall>, GpuError> {
+    fn prepare(&mut self, frame: &Frame, format: wgpu::TextureFormat, mode: OutputMode) -> Result<Prepared, GpuError> {
         let (device, queue) = (&self.gpu.device, &self.gpu.queue);
-        self.data.write_frame(device, queue, &self.layouts, frame, mode)?;
+        // Only frames with Phong draws shade per pixel, the only path that reads tile lists.
+        let per_pixel = frame.draws.iter().any(|d| d.shading == ShadingMode::Phong);
+        let plan: Option<CullPlan> =
+            if self.cull_lights && per_pixel { crate::cull::plan(frame, &device.limits()) } else { None };
+        let tiles_x = plan.as_ref().map_or(0, |p| p.tiles.0);
+        self.data.write_frame(device, queue, &self.layouts, frame, mode, tiles_x)?;
+        if let Some(plan) = &plan {
+            let tiles = self.data.ensure_tiles(device, &self.layouts, plan.tile_count());
+            self.cull_pass.get_or_insert_with(|| CullPass::new(device)).write(device, queue, plan, tiles)?;
+        }
         let calls = self.data.write_draws(device, queue, &self.layouts, &mut self.meshes, frame, format)?;
         for call in &calls {
             self.pipelines.ensure(device, &self.layouts, call.key);
@@ -218,17 +244,21 @@ impl Renderer {
             }
         }
         self.gpu.take_errors()?;
-        Ok(calls)
+        Ok(Prepared { calls, cull_tiles: plan.map(|p| p.tiles) })
     }
 
     fn encode(
         &self,
         encoder: &mut wgpu::CommandEncoder,
-        calls: &[DrawCall],
+        prepared: &Prepared,
         color: &wgpu::TextureView,
         depth: &wgpu::TextureView,
         background: wgpu::Color,
     ) {
+        let calls = &prepared.calls;
+        if let (Some(tiles), Some(pass)) = (prepared.cull_tiles, &self.cull_pass) {
+            pass.encode(encoder, tiles);
+        }
         self.light_flat_triangles(encoder, calls);
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("kappa frame"),

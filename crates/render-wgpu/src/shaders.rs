@@ -7,6 +7,9 @@ pub const RENDER_WGSL: &str = include_str!("../shaders/render.wgsl");
 /// The compute entry point that shades arbitrary points, without the lighting function.
 pub const SHADE_WGSL: &str = include_str!("../shaders/shade.wgsl");
 
+/// The light-culling compute pass (per-tile light lists), on its own.
+pub const CULL_WGSL: &str = include_str!("../shaders/cull.wgsl");
+
 /// The full render shader: lighting.wgsl followed by render.wgsl.
 pub fn render_source() -> String {
     format!("{LIGHTING_WGSL}\n{RENDER_WGSL}")
@@ -22,6 +25,7 @@ pub fn modules() -> Vec<(&'static str, Vec<&'static str>, String)> {
     vec![
         ("render", vec!["lighting.wgsl", "render.wgsl"], render_source()),
         ("shade", vec!["lighting.wgsl", "shade.wgsl"], shade_source()),
+        ("cull", vec!["cull.wgsl"], CULL_WGSL.to_string()),
     ]
 }
 

@@ -49,6 +49,7 @@ fn every_module_validates_with_naga() {
         let entry_points: Vec<&str> = module.entry_points.iter().map(|e| e.name.as_str()).collect();
         let expected: &[&str] = match name {
             "render" => &["vs_flat", "fs_flat", "vs_gouraud", "fs_gouraud", "vs_phong", "fs_phong"],
+            "cull" => &["cs_cull"],
             _ => &["cs_shade"],
         };
         for e in expected {

@@ -1,0 +1,223 @@
+//! Light culling per screen tile: the compute pass (`cull.wgsl`) that writes, before the render
+//! pass, each 16×16-pixel tile's list of the lights that may reach it, so that a Phong pixel sums
+//! only its tile's lights (raster-cpu culls per block the same way).
+//!
+//! Only ranged point and spot lights (`Attenuation::Range`, whose contribution is exactly zero
+//! beyond the range) are ever left out; they are tested as view-space spheres, widened by a
+//! margin, against each tile's sub-frustum. Ambient, directional and unranged lights, and any
+//! light with a non-finite position, range or colour, are in every tile's list. The lists keep
+//! the lights' order, so a pixel sums the same non-zero terms in the same order as with the full
+//! list, and culling changes no pixel. A tile with more than [`TILE_MAX`] lights falls back to
+//! the full list, as does a frame whose lists would not fit in a storage buffer.
+
+use crate::GpuError;
+use bytemuck::{Pod, Zeroable};
+use glam::DVec3;
+use lighting_math::Light;
+use material::{EyeSpace, Frame};
+use std::num::NonZeroU64;
+
+/// Pixels per tile side (`TILE_SIZE` in cull.wgsl and render.wgsl).
+pub(crate) const TILE_SIZE: u32 = 16;
+/// Light indices per tile list (`TILE_MAX`).
+pub(crate) const TILE_MAX: u32 = 256;
+/// `u32`s per tile: the count, then the indices (`TILE_STRIDE`).
+pub(crate) const TILE_STRIDE: u64 = TILE_MAX as u64 + 1;
+
+/// Relative widening of a light's range (the shader's `1/range` is rounded to `f32`, and the
+/// positions it compares with are interpolated in `f32`).
+const RANGE_MARGIN: f64 = 1e-3;
+/// Widening relative to the light's distance from the eye (rounding of eye-space positions).
+const DISTANCE_MARGIN: f64 = 1e-5;
+
+/// The uniform of cull.wgsl (`CullU`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub(crate) struct CullRaw {
+    tiles_x: u32,
+    tiles_y: u32,
+    light_count: u32,
+    pad0: u32,
+    size: [f32; 2],
+    p00: f32,
+    p11: f32,
+    near: f32,
+    far: f32,
+    pad1: [f32; 2],
+}
+
+/// What one frame's culling pass needs.
+#[derive(Debug)]
+pub(crate) struct CullPlan {
+    pub tiles: (u32, u32),
+    raw: CullRaw,
+    spheres: Vec<[f32; 4]>,
+}
+
+impl CullPlan {
+    /// How many tiles.
+    pub fn tile_count(&self) -> u64 {
+        u64::from(self.tiles.0) * u64::from(self.tiles.1)
+    }
+}
+
+/// The view-space sphere of `light` (already in eye space) when it can be culled, else a
+/// negative radius (kept in every tile).
+fn sphere(light: &Light, view: &glam::DMat4) -> [f32; 4] {
+    let always = [0.0, 0.0, 0.0, -1.0];
+    let (Some(range), Some(p)) = (light.range(), light.position()) else { return always };
+    let finite = light.ambient.is_finite() && light.diffuse.is_finite() && light.specular.is_finite();
+    if !(finite && p.is_finite() && range.is_finite() && range > 0.0) {
+        return always;
+    }
+    let c: DVec3 = view.transform_point3(p.as_dvec3());
+    let r = f64::from(range) * (1.0 + RANGE_MARGIN) + DISTANCE_MARGIN * c.length();
+    if !(c.is_finite() && r.is_finite() && r < f32::MAX as f64) {
+        return always;
+    }
+    [c.x as f32, c.y as f32, c.z as f32, r as f32]
+}
+
+/// The culling pass `frame` needs: none when it has no light to cull, or when its tile lists
+/// would not fit in one storage buffer binding (every pixel then loops the full list).
+pub(crate) fn plan(frame: &Frame, limits: &wgpu::Limits) -> Option<CullPlan> {
+    if !frame.lights.iter().any(|l| l.range().is_some()) {
+        return None;
+    }
+    let space = EyeSpace::of(&frame.camera);
+    let camera = space.camera(&frame.camera);
+    // The eye is at the origin: the view matrix is the camera's rotation.
+    let view = camera.view().as_dmat4();
+    let spheres: Vec<[f32; 4]> = frame.lights.iter().map(|l| sphere(&space.light(l), &view)).collect();
+    if spheres.iter().all(|s| s[3] < 0.0) {
+        return None;
+    }
+    let light_count = u32::try_from(spheres.len()).ok()?;
+    let (w, h) = (frame.output.width, frame.output.height);
+    let tiles = (w.div_ceil(TILE_SIZE), h.div_ceil(TILE_SIZE));
+    let max_groups = limits.max_compute_workgroups_per_dimension;
+    let bytes = u64::from(tiles.0) * u64::from(tiles.1) * TILE_STRIDE * 4;
+    let max_bytes = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
+    let max_spheres = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
+    if tiles.0 == 0 || tiles.1 == 0 || tiles.0 > max_groups || tiles.1 > max_groups || bytes > max_bytes {
+        return None;
+    }
+    if spheres.len() as u64 * 16 > max_spheres {
+        return None;
+    }
+    let proj = camera.projection(frame.output.aspect());
+    let raw = CullRaw {
+        tiles_x: tiles.0,
+        tiles_y: tiles.1,
+        light_count,
+        size: [w as f32, h as f32],
+        p00: proj.x_axis.x,
+        p11: proj.y_axis.y,
+        near: camera.near,
+        far: camera.far,
+        ..CullRaw::default()
+    };
+    Some(CullPlan { tiles, raw, spheres })
+}
+
+/// The culling pipeline and its buffers, built on the first frame that culls.
+#[derive(Debug)]
+pub(crate) struct CullPass {
+    layout: wgpu::BindGroupLayout,
+    pipeline: wgpu::ComputePipeline,
+    params: wgpu::Buffer,
+    spheres: wgpu::Buffer,
+    sphere_capacity: u64,
+    group: Option<wgpu::BindGroup>,
+}
+
+fn entry(binding: u32, ty: wgpu::BufferBindingType, min: u64) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: false, min_binding_size: NonZeroU64::new(min) },
+        count: None,
+    }
+}
+
+fn buffer(device: &wgpu::Device, label: &str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size,
+        usage: usage | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    })
+}
+
+impl CullPass {
+    pub fn new(device: &wgpu::Device) -> CullPass {
+        let storage = |read_only| wgpu::BufferBindingType::Storage { read_only };
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("kappa light culling"),
+            entries: &[
+                entry(0, wgpu::BufferBindingType::Uniform, size_of::<CullRaw>() as u64),
+                entry(1, storage(true), 16),
+                entry(2, storage(false), 4),
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("kappa light culling"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let module = crate::shaders::module(device, "kappa light culling", crate::shaders::CULL_WGSL.to_string());
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("cs_cull"),
+            layout: Some(&pipeline_layout),
+            module: &module,
+            entry_point: Some("cs_cull"),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        let params = buffer(device, "kappa light culling", size_of::<CullRaw>() as u64, wgpu::BufferUsages::UNIFORM);
+        let spheres = buffer(device, "kappa light spheres", 16, wgpu::BufferUsages::STORAGE);
+        CullPass { layout, pipeline, params, spheres, sphere_capacity: 1, group: None }
+    }
+
+    /// Uploads `plan` and binds `tiles` (the tile lists, at least `plan`'s tiles long).
+    pub fn write(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        plan: &CullPlan,
+        tiles: &wgpu::Buffer,
+    ) -> Result<(), GpuError> {
+        let needed = plan.spheres.len().max(1) as u64;
+        if needed > self.sphere_capacity {
+            let limits = device.limits();
+            let max = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / 16;
+            let capacity = needed.next_power_of_two().min(max).max(needed);
+            self.spheres = buffer(device, "kappa light spheres", capacity * 16, wgpu::BufferUsages::STORAGE);
+            self.sphere_capacity = capacity;
+        }
+        queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&plan.raw));
+        queue.write_buffer(&self.spheres, 0, bytemuck::cast_slice(&plan.spheres));
+        self.group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("kappa light culling"),
+            layout: &self.layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: self.params.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: self.spheres.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: tiles.as_entire_binding() },
+            ],
+        }));
+        Ok(())
+    }
+
+    /// Records the pass that builds the tile lists of the last [`CullPass::write`].
+    pub fn encode(&self, encoder: &mut wgpu::CommandEncoder, tiles: (u32, u32)) {
+        let Some(group) = &self.group else { return };
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("kappa light culling"),
+            timestamp_writes: None,
+        });
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, group, &[]);
+        pass.dispatch_workgroups(tiles.0, tiles.1, 1);
+    }
+}
