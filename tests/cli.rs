@@ -441,7 +441,11 @@ fn every_broken_file_fails_cleanly_through_the_command() {
         let p = e.unwrap().path();
         let name = p.file_name().unwrap().to_str().unwrap().to_string();
         // The valid files of the corpus (see crates/scene/tests/broken_inputs.rs).
-        if name == "README.md" || name == "valid_triangle.gltf" || name == "wide_nodes.gltf" {
+        if name == "README.md"
+            || name == "valid_triangle.gltf"
+            || name == "wide_nodes.gltf"
+            || name == "image_sources_missing.gltf"
+        {
             continue;
         }
         fails_with(&["info", p.to_str().unwrap()], &name.replace(".toml", "").replace(".gltf", "").replace(".glb", ""));

@@ -75,6 +75,8 @@ const CASES: &[(&str, ErrorKind, &str, &str, &str)] = &[
     ("truncated.glb", ErrorKind::Syntax, "GLB Json chunk", "not a glTF or GLB", ""),
     ("not_a_glb.glb", ErrorKind::Syntax, "GLB header", "not a glTF or GLB", ""),
     ("malformed.toml", ErrorKind::Syntax, "", "invalid TOML", "1:8"),
+    // Found by fuzzing (the gltf crate's Image::source unwrapped a missing uri and panicked).
+    ("image_without_source.gltf", ErrorKind::Gltf, "meshes[0].primitives[0]", "is not a multiple of 3", ""),
     ("non_utf8.toml", ErrorKind::Syntax, "", "not UTF-8 text (invalid byte 0xe9 at byte 32)", "3:6"),
     ("non_utf8.gltf", ErrorKind::Syntax, "", "invalid unicode code point", "3:38"),
     ("padded.gltf", ErrorKind::Syntax, "", "trailing characters", "73:1"),
@@ -106,7 +108,7 @@ const CASES: &[(&str, ErrorKind, &str, &str, &str)] = &[
 ];
 
 /// Hostile files that are valid: each loads, within the same time and memory bounds.
-const VALID: &[&str] = &["wide_nodes.gltf", "valid_triangle.gltf", "broken_mesh.toml"];
+const VALID: &[&str] = &["wide_nodes.gltf", "valid_triangle.gltf", "broken_mesh.toml", "image_sources_missing.gltf"];
 
 /// The bound on loading any corpus file, stated in `assets/broken/README.md`: one second, and a
 /// peak of heap memory of 256 KiB, plus 64 bytes per byte of the file, plus 4 KiB per node.
@@ -232,6 +234,14 @@ fn the_corpus_has_no_untested_file() {
     let tested: Vec<&str> = CASES.iter().map(|c| c.0).chain(VALID.iter().copied()).collect();
     let untested: Vec<&String> = names.iter().filter(|n| !tested.contains(&n.as_str())).collect();
     assert!(untested.is_empty(), "untested corpus files: {untested:?}");
+}
+
+#[test]
+fn images_without_a_source_are_noted_not_fatal() {
+    let a = scene::load_gltf(&broken("image_sources_missing.gltf")).unwrap_or_else(|e| panic!("{e}"));
+    let notes = &a.report.ignored;
+    assert!(notes.iter().any(|n| n == "images[0]: has neither a uri nor a bufferView"), "{notes:?}");
+    assert!(notes.iter().any(|n| n.starts_with("images[1]: not a PNG or JPEG")), "{notes:?}");
 }
 
 #[test]

@@ -28,22 +28,32 @@ pub fn check(
     limits: &Limits,
     unreadable: &mut Vec<String>,
 ) -> Result<(), (ErrorKind, String, String)> {
-    for img in doc.images() {
-        let place = format!("images[{}]", img.index());
-        let bytes = match img.source() {
-            gltf::image::Source::View { view, .. } => {
+    // Read from the JSON: the gltf crate's `Image::source` unwraps a `uri` or a `mimeType` that
+    // may be missing (a panic found by fuzzing: `image_without_source.gltf`).
+    for (i, img) in doc.as_json().images.iter().enumerate() {
+        let place = format!("images[{i}]");
+        let bytes = match (&img.buffer_view, &img.uri) {
+            (Some(view), _) => {
+                let Some(view) = doc.views().nth(view.value()) else {
+                    unreadable.push(format!("{place}: bufferView {} does not exist", view.value()));
+                    continue;
+                };
                 let data = buffers.get(view.buffer().index()).map(Vec::as_slice).unwrap_or_default();
                 data.get(view.offset()..view.offset().saturating_add(view.length())).unwrap_or_default().to_vec()
             }
             // An image that cannot be read (missing, or a URI that would leave the folder, which
             // is then not read at all) is not drawn anyway: noted, not an error.
-            gltf::image::Source::Uri { uri, .. } => match uri::resolve(uri, dir, HEADER_BYTES) {
+            (None, Some(uri)) => match uri::resolve(uri, dir, HEADER_BYTES) {
                 Ok(bytes) => bytes,
                 Err(why) => {
                     unreadable.push(format!("{place}: {why}"));
                     continue;
                 }
             },
+            (None, None) => {
+                unreadable.push(format!("{place}: has neither a uri nor a bufferView"));
+                continue;
+            }
         };
         match header_size(&bytes) {
             Some((w, h)) => {
