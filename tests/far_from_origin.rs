@@ -97,6 +97,7 @@ fn check(backend: &mut dyn Backend, path: &str, frame: impl Fn(f64) -> Frame) {
 
 fn each_backend(mut f: impl FnMut(&mut dyn Backend)) {
     f(select_backend(BackendChoice::Cpu).unwrap().backend.as_mut());
+    #[cfg(feature = "wgpu")]
     match select_backend(BackendChoice::Wgpu) {
         Ok(mut gpu) => f(gpu.backend.as_mut()),
         Err(e) => {
@@ -104,6 +105,8 @@ fn each_backend(mut f: impl FnMut(&mut dyn Backend)) {
             println!("skipping the GPU backend: {e}");
         }
     }
+    #[cfg(not(feature = "wgpu"))]
+    println!("skipping the GPU backend: not compiled in (build with --features wgpu)");
 }
 
 #[test]
