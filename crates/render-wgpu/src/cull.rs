@@ -11,6 +11,7 @@
 //! the full list, as does a frame whose lists would not fit in a storage buffer.
 
 use crate::GpuError;
+use crate::frame_data::buffer;
 use bytemuck::{Pod, Zeroable};
 use glam::DVec3;
 use lighting_math::Light;
@@ -138,15 +139,6 @@ fn entry(binding: u32, ty: wgpu::BufferBindingType, min: u64) -> wgpu::BindGroup
         ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: false, min_binding_size: NonZeroU64::new(min) },
         count: None,
     }
-}
-
-fn buffer(device: &wgpu::Device, label: &str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
-    device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some(label),
-        size,
-        usage: usage | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    })
 }
 
 impl CullPass {

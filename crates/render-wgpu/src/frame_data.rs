@@ -72,7 +72,8 @@ fn dispatch_size(triangles: u64, max: u64) -> Result<(u32, u32), GpuError> {
     Ok((x as u32, y as u32))
 }
 
-fn buffer(device: &wgpu::Device, label: &str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
+/// A buffer of `size` bytes that the queue can write (`COPY_DST` added to `usage`).
+pub(crate) fn buffer(device: &wgpu::Device, label: &str, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
     device.create_buffer(&wgpu::BufferDescriptor {
         label: Some(label),
         size,
