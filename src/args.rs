@@ -71,7 +71,7 @@ pub enum Command {
         opts: Options,
     },
     /// Reports: `speed-vs-error` times every configuration and measures its error.
-    #[cfg(feature = "cpu")]
+    #[cfg(feature = "report")]
     Report {
         #[command(subcommand)]
         what: ReportKind,
@@ -79,7 +79,7 @@ pub enum Command {
 }
 
 /// The reports `kappa report` writes.
-#[cfg(feature = "cpu")]
+#[cfg(feature = "report")]
 #[derive(Subcommand, Debug)]
 pub enum ReportKind {
     /// Every shading mode, specular model, tessellation level and path (CPU f32 and f64, wgpu

@@ -1,7 +1,7 @@
 //! The `kappa` command: render, benchmark and inspect scenes.
 
 mod args;
-#[cfg(feature = "cpu")]
+#[cfg(feature = "report")]
 mod report;
 #[cfg(feature = "window")]
 mod view;
@@ -60,7 +60,7 @@ fn run(cmd: Command) -> Result<(), Error> {
         Command::Render { opts, out, backend } => render(&opts, backend, &out),
         Command::Bench { opts, frames, stages, backend } => bench(&opts, backend, frames as usize, stages),
         Command::Info { opts } => info(&opts),
-        #[cfg(feature = "cpu")]
+        #[cfg(feature = "report")]
         Command::Report { what: args::ReportKind::SpeedVsError { out, frames, width, height } } => {
             let opts = report::Options { out, frames: frames as usize, size: (width, height), root: ".".into() };
             let rows = report::run(&opts)?;

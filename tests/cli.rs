@@ -519,7 +519,7 @@ fn wgpu_backend_renders_or_says_there_is_no_adapter() {
     }
 }
 
-#[cfg(feature = "cpu")]
+#[cfg(feature = "report")]
 #[test]
 fn report_speed_vs_error_writes_its_csv_table_and_plot() {
     let out = out_dir("report");

@@ -1,4 +1,4 @@
-//! `kappa report speed-vs-error`: every configuration a user chooses between, timed as
+//! `kappa report speed-vs-error` (feature `report`): every configuration a user chooses between, timed as
 //! `kappa bench` times it and measured against a supersampled f64 reference; written as a CSV,
 //! a Markdown table and a plot of error against time with the Pareto front marked.
 //!
