@@ -18,8 +18,8 @@
 //! let quad = MeshHandle::new(Mesh {
 //!     positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)],
 //!     normals: vec![Vec3::Z; 4],
-//!     colors: None,
 //!     indices: vec![0, 1, 2, 0, 2, 3],
+//!     ..Mesh::default()
 //! });
 //! let matte_red = Material::new(Vec3::ZERO, Vec3::new(0.8, 0.0, 0.0), Vec3::ZERO, Vec3::ZERO, 1.0).unwrap();
 //! let wall = scene.world.spawn((quad, Transform::default(), matte_red));

@@ -59,6 +59,7 @@ fn world_frame(o: f32) -> Frame {
         transform: kappa::glam::Mat4::from_translation(c),
         material: shiny(),
         shading: ShadingMode::Phong,
+        textures: material::Textures::NONE,
     };
     Frame {
         camera: Camera { eye: c + Vec3::new(0.0, 0.0, 4.0), target: c, ..Camera::default() },

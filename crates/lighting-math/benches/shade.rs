@@ -90,6 +90,8 @@ fn bench(c: &mut Criterion) {
                 normal: [&pts.n[0], &pts.n[1], &pts.n[2]],
                 back_facing: &[],
                 tint: None,
+                ambient_tint: None,
+                emissive_tint: None,
             };
             group.bench_with_input(BenchmarkId::new(format!("batch_{}", level.name()), n), &n, |b, _| {
                 b.iter(|| {
@@ -106,6 +108,8 @@ fn bench(c: &mut Criterion) {
                 normal: [&pts.n[0][..len], &pts.n[1][..len], &pts.n[2][..len]],
                 back_facing: &[],
                 tint: None,
+                ambient_tint: None,
+                emissive_tint: None,
             };
             group.bench_with_input(BenchmarkId::new(format!("{name}_{}", best.name()), n), &n, |b, _| {
                 b.iter(|| {

@@ -98,8 +98,12 @@ pub struct BatchInput<'a> {
     pub normal: [&'a [f32]; 3],
     /// Per point: the point lies on a back face. Empty means all front faces.
     pub back_facing: &'a [bool],
-    /// Per point diffuse modulation (vertex colours), or `None`.
+    /// Per point diffuse modulation (vertex colours times a base colour texture), or `None`.
     pub tint: Option<[&'a [f32]; 3]>,
+    /// Per point ambient modulation (a base colour texture that m_a follows), or `None`.
+    pub ambient_tint: Option<[&'a [f32]; 3]>,
+    /// Per point emissive modulation (an emissive texture), or `None`.
+    pub emissive_tint: Option<[&'a [f32]; 3]>,
 }
 
 impl BatchInput<'_> {
@@ -136,7 +140,8 @@ fn check_lengths(input: &BatchInput, out: &[&mut [f32]; 3]) -> Result<(), BatchL
     let n = input.len();
     // Optional arrays absent from the input are given the expected length (no allocation).
     let back = if input.back_facing.is_empty() { n } else { input.back_facing.len() };
-    let tint = input.tint.map_or([n; 3], |t| [t[0].len(), t[1].len(), t[2].len()]);
+    let lens = |t: Option<[&[f32]; 3]>| t.map_or([n; 3], |t| [t[0].len(), t[1].len(), t[2].len()]);
+    let (tint, amb, emi) = (lens(input.tint), lens(input.ambient_tint), lens(input.emissive_tint));
     let arrays = [
         ("position.y", input.position[1].len()),
         ("position.z", input.position[2].len()),
@@ -150,6 +155,12 @@ fn check_lengths(input: &BatchInput, out: &[&mut [f32]; 3]) -> Result<(), BatchL
         ("tint.r", tint[0]),
         ("tint.g", tint[1]),
         ("tint.b", tint[2]),
+        ("ambient_tint.r", amb[0]),
+        ("ambient_tint.g", amb[1]),
+        ("ambient_tint.b", amb[2]),
+        ("emissive_tint.r", emi[0]),
+        ("emissive_tint.g", emi[1]),
+        ("emissive_tint.b", emi[2]),
     ];
     match arrays.into_iter().find(|(_, len)| *len != n) {
         Some((array, found)) => Err(BatchLengthError { expected: n, array, found }),
@@ -230,6 +241,12 @@ fn kernel<L: Lanes + FromScalar<f32>>(
         let mut surf = base;
         if let Some(t) = input.tint {
             surf.diffuse = surf.diffuse.mul(load3::<L>(t, start..end, [1.0; 3]));
+        }
+        if let Some(t) = input.ambient_tint {
+            surf.ambient = surf.ambient.mul(load3::<L>(t, start..end, [1.0; 3]));
+        }
+        if let Some(t) = input.emissive_tint {
+            surf.emissive = surf.emissive.mul(load3::<L>(t, start..end, [1.0; 3]));
         }
         let terms = shade_point(lights, options, &eye_t, p, nrm, back, &surf);
         let c = sum_terms(&terms, options.terms);

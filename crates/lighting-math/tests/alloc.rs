@@ -71,6 +71,8 @@ fn shading_does_not_allocate() {
             normal: [&zeros, &ones, &zeros],
             back_facing: &back,
             tint: Some([&ones, &ones, &ones]),
+            ambient_tint: None,
+            emissive_tint: None,
         };
         lighting.shade_batch(*level, &input, &surface, [&mut r, &mut g, &mut b]).expect("equal lengths");
         acc += r[n / 2];

@@ -21,6 +21,7 @@ pub mod mapping;
 pub mod material;
 pub mod presets;
 pub mod shapes;
+pub mod texture;
 
 pub use encode::Encoder;
 pub use frame::{
@@ -30,3 +31,4 @@ pub use frame::{
 pub use mapping::{MetallicRoughness, blinn_from_phong, blinn_shininess_from_roughness, phong_from_blinn};
 pub use material::{Material, MaterialError};
 pub use presets::preset_names;
+pub use texture::{Texture, TextureRef, Textures};

@@ -64,9 +64,11 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> Mesh {
 }
 
 /// An axis-aligned cube with half side `half` around the origin: 24 vertices (4 per face, with
-/// the face's normal), 12 triangles.
+/// the face's normal), 12 triangles. Each face maps the whole texture (`uv0`), unmirrored seen
+/// from outside, with tangents along +u.
 pub fn cube(half: f32) -> Mesh {
     let mut m = Mesh::default();
+    let (mut uvs, mut tangents) = (Vec::new(), Vec::new());
     for axis in 0..3 {
         for sign in [1.0f32, -1.0] {
             let mut n = Vec3::ZERO;
@@ -76,16 +78,22 @@ pub fn cube(half: f32) -> Mesh {
             for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
                 m.positions.push((n + u * a + v * b) * half);
                 m.normals.push(n);
+                // u along sign·u (so that −faces are not mirrored), image up along +v.
+                uvs.push(glam::Vec2::new((sign * a + 1.0) / 2.0, (1.0 - b) / 2.0));
+                tangents.push((u * sign).extend(1.0));
             }
             push_tri(&mut m, [base, base + 1, base + 2], n);
             push_tri(&mut m, [base, base + 2, base + 3], n);
         }
     }
+    m.uv0 = Some(uvs);
+    m.tangents = Some(tangents);
     m
 }
 
 /// A square in the XZ plane (normal +Y) of side `size` centred on the origin, split into
-/// `cells`×`cells` quads.
+/// `cells`×`cells` quads. It maps the whole texture (`uv0`: u along +X, v along +Z, so the
+/// image's top is at −Z), with tangents along +X.
 pub fn plane(size: f32, cells: u32) -> Mesh {
     let cells = cells.max(1);
     let mut m = Mesh::default();
@@ -96,6 +104,9 @@ pub fn plane(size: f32, cells: u32) -> Mesh {
             m.normals.push(Vec3::Y);
         }
     }
+    let n = m.positions.len();
+    m.uv0 = Some(m.positions.iter().map(|p| glam::Vec2::new(p.x / size + 0.5, p.z / size + 0.5)).collect());
+    m.tangents = Some(vec![glam::Vec4::new(1.0, 0.0, 0.0, 1.0); n]);
     let at = |i: u32, j: u32| i * (cells + 1) + j;
     for i in 0..cells {
         for j in 0..cells {

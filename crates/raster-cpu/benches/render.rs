@@ -46,6 +46,7 @@ fn frame(mode: ShadingMode, n_lights: usize) -> Frame {
             transform: Mat4::from_translation(Vec3::new((i % 4) as f32 * 2.2 - 3.3, 0.8, (i / 4) as f32 * -2.2)),
             material,
             shading: mode,
+            textures: material::Textures::NONE,
         })
         .collect();
     draws.push(Draw {
@@ -53,6 +54,7 @@ fn frame(mode: ShadingMode, n_lights: usize) -> Frame {
         transform: Mat4::from_translation(Vec3::new(0.0, 0.0, -3.0)),
         material,
         shading: mode,
+        textures: material::Textures::NONE,
     });
     Frame {
         camera: Camera {

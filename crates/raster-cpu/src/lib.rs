@@ -51,12 +51,8 @@
 //! let extras = material::Extras { depth: true, ..Default::default() };
 //! let mut frame = Frame { output: Output { width: 64, height: 48, extras, ..Output::default() }, ..Frame::default() };
 //! frame.lights.push(Light::directional(Vec3::new(-1.0, -1.0, -1.0), Vec3::ONE, 1.0));
-//! frame.draws.push(Draw {
-//!     mesh: Arc::new(material::shapes::uv_sphere(1.0, 24, 12)),
-//!     transform: Mat4::IDENTITY,
-//!     material: Material::default(),
-//!     shading: ShadingMode::Phong,
-//! });
+//! let sphere = Arc::new(material::shapes::uv_sphere(1.0, 24, 12));
+//! frame.draws.push(Draw::new(sphere, Mat4::IDENTITY, Material::default(), ShadingMode::Phong));
 //! let mut renderer = raster_cpu::Renderer::new();
 //! let image = renderer.render(&frame).unwrap();
 //! assert_eq!(image.rgba8.len(), 64 * 48 * 4);

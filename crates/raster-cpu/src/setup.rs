@@ -180,6 +180,8 @@ fn shade_flat(
         normal: [&f.nrm[0], &f.nrm[1], &f.nrm[2]],
         back_facing: &f.back,
         tint: tinted.then_some([&f.tint[0][..], &f.tint[1][..], &f.tint[2][..]]),
+        ambient_tint: None,
+        emissive_tint: None,
     };
     let [o0, o1, o2] = &mut f.out;
     let res = lighting.shade_batch(level, &input, surface, [&mut o0[..], &mut o1[..], &mut o2[..]]);

@@ -440,6 +440,8 @@ fn shade_run(
         normal: sl(nrm, range),
         back_facing: &[],
         tint: info.has_tint.then(|| sl(tint, range)),
+        ambient_tint: None,
+        emissive_tint: None,
     };
     let n = range.len();
     let [o0, o1, o2] = out;

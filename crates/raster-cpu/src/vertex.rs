@@ -364,6 +364,8 @@ fn light_batch(
             normal: [&nrm[0][..n], &nrm[1][..n], &nrm[2][..n]],
             back_facing: if side { &TRUE[..n] } else { &[] },
             tint: tint.map(|_| [&tnt[0][..n], &tnt[1][..n], &tnt[2][..n]]),
+            ambient_tint: None,
+            emissive_tint: None,
         };
         let [o0, o1, o2] = &mut out;
         let res = lighting.shade_batch(level, &input, surface, [&mut o0[..n], &mut o1[..n], &mut o2[..n]]);

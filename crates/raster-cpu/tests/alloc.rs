@@ -62,6 +62,7 @@ fn a_second_frame_allocates_nothing() {
                 transform: Mat4::from_translation(Vec3::new(0.0, 2.2, 5.0)),
                 material: common::shiny(Vec3::ONE),
                 shading: mode,
+                textures: material::Textures::NONE,
             });
             let mut r = Renderer::new();
             let mut image = Rendered { width: 0, height: 0, rgba8: Vec::new(), linear: Vec::new(), depth: Vec::new() };

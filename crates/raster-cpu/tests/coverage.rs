@@ -269,6 +269,7 @@ fn near_plane_clipping() {
         normals: vec![Vec3::Y; 4],
         colors: None,
         indices: vec![0, 1, 2, 0, 2, 3],
+        ..Default::default()
     };
     f.draws.push(draw(floor, Mat4::IDENTITY, Material::default(), ShadingMode::Flat));
     let cov = coverage(&f).unwrap();
@@ -310,6 +311,7 @@ fn near_plane_clipping() {
         normals: vec![Vec3::Z; 4],
         colors: None,
         indices: vec![0, 1, 2, 0, 3, 1],
+        ..Default::default()
     };
     f2.draws[0] = draw(behind, Mat4::IDENTITY, Material::default(), ShadingMode::Phong);
     assert!(coverage(&f2).unwrap().iter().all(|&n| n == 0));

@@ -47,6 +47,7 @@ fn culling_changes_no_pixel() {
             transform: Mat4::from_translation(Vec3::new(0.0, 0.5, 1.2)),
             material: shiny(Vec3::new(0.3, 0.9, 0.4)),
             shading: ShadingMode::Phong,
+            textures: material::Textures::NONE,
         });
         let mut on = Renderer::new();
         let mut off = Renderer::new();

@@ -52,6 +52,7 @@ fn invalid_meshes_are_skipped_and_bad_triangles_dropped() {
         normals: vec![Vec3::Z, Vec3::new(f32::NAN, 0.0, 0.0), Vec3::ZERO, Vec3::Z, Vec3::Z, Vec3::Z],
         colors: None,
         indices: vec![0, 1, 2, 3, 4, 5, 1, 4, 5, 4, 4, 4, 2, 2, 1],
+        ..Default::default()
     };
     for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
         f.draws.push(draw(weird.clone(), Mat4::IDENTITY, Material::default(), mode));

@@ -23,6 +23,7 @@ fn frame(mesh: &Arc<Mesh>, mode: ShadingMode, lights: usize, width: u32, height:
             transform: Mat4::from_translation(Vec3::new((k % 3) as f32 * 2.2 - 2.2, (k / 3) as f32 * 2.2 - 2.2, 0.0)),
             material: Material::preset("brass").unwrap_or_default(),
             shading: mode,
+            textures: material::Textures::NONE,
         })
         .collect();
     Frame {

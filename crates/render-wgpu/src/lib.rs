@@ -38,18 +38,13 @@
 //! let mesh = Mesh {
 //!     positions: vec![Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)],
 //!     normals: vec![Vec3::Z; 3],
-//!     colors: None,
 //!     indices: vec![0, 1, 2],
+//!     ..Mesh::default()
 //! };
 //! let frame = Frame {
 //!     output: Output { width: 32, height: 32, ..Output::default() },
 //!     lights: vec![Light::directional(Vec3::NEG_Z, Vec3::ONE, 1.0)],
-//!     draws: vec![Draw {
-//!         mesh: Arc::new(mesh),
-//!         transform: glam::Mat4::IDENTITY,
-//!         material: Material::default(),
-//!         shading: ShadingMode::Phong,
-//!     }],
+//!     draws: vec![Draw::new(Arc::new(mesh), glam::Mat4::IDENTITY, Material::default(), ShadingMode::Phong)],
 //!     ..Frame::default()
 //! };
 //! match render_wgpu::Renderer::new() {

@@ -166,7 +166,7 @@ fn material(ambient: f32, diffuse: Vec3, specular: f32, shininess: f32) -> Mater
 }
 
 fn draw(mesh: &Arc<Mesh>, transform: Mat4, material: Material, shading: ShadingMode) -> Draw {
-    Draw { mesh: mesh.clone(), transform, material, shading }
+    Draw { mesh: mesh.clone(), transform, material, shading, textures: material::Textures::NONE }
 }
 
 fn frame(eye: Vec3, target: Vec3, lights: Vec<Light>, draws: Vec<Draw>) -> Frame {

@@ -45,7 +45,13 @@ fn scene(lights: Vec<Light>, width: u32, height: u32) -> Frame {
     let floor = Arc::new(plane(40.0, 16));
     let ball = Arc::new(sphere(1.0, 32, 16));
     let shiny = Material::new(Vec3::splat(0.2), Vec3::new(0.8, 0.7, 0.6), Vec3::splat(0.5), Vec3::ZERO, 32.0).unwrap();
-    let draw = |mesh: &Arc<Mesh>, transform, shading| Draw { mesh: mesh.clone(), transform, material: shiny, shading };
+    let draw = |mesh: &Arc<Mesh>, transform, shading| Draw {
+        mesh: mesh.clone(),
+        transform,
+        material: shiny,
+        shading,
+        textures: material::Textures::NONE,
+    };
     Frame {
         camera: Camera {
             eye: Vec3::new(0.0, 7.0, 12.0),

@@ -27,7 +27,7 @@ fn matte(c: Vec3) -> Material {
 }
 
 fn draw(mesh: &Arc<Mesh>, transform: Mat4, material: Material, shading: ShadingMode) -> Draw {
-    Draw { mesh: mesh.clone(), transform, material, shading }
+    Draw { mesh: mesh.clone(), transform, material, shading, textures: material::Textures::NONE }
 }
 
 fn base(eye: Vec3, lights: Vec<Light>, draws: Vec<Draw>) -> Frame {

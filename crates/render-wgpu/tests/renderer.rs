@@ -19,7 +19,13 @@ fn frame(width: u32, height: u32, lights: Vec<Light>, mesh: &Arc<Mesh>, shading:
             extras: Extras::ALL,
         },
         lights,
-        draws: vec![Draw { mesh: mesh.clone(), transform: Mat4::IDENTITY, material: Material::default(), shading }],
+        draws: vec![Draw {
+            mesh: mesh.clone(),
+            transform: Mat4::IDENTITY,
+            material: Material::default(),
+            shading,
+            textures: material::Textures::NONE,
+        }],
         ..Frame::default()
     }
 }
@@ -117,6 +123,7 @@ fn malformed_meshes_are_skipped() {
         normals: vec![Vec3::Z; 3],
         colors: None,
         indices: vec![0, 1, 7],
+        ..Default::default()
     });
     let good = Arc::new(cube(0.5));
     let mut f = frame(16, 16, Vec::new(), &bad, ShadingMode::Phong);
@@ -293,6 +300,7 @@ fn the_light_buffer_respects_the_storage_binding_limit() {
         normals: vec![Vec3::Z; 3],
         colors: None,
         indices: vec![0, 1, 2],
+        ..Default::default()
     });
     let ok = frame(8, 8, ring_of_lights(capacity as usize), &tri, ShadingMode::Phong);
     gpu.render(&ok).expect("as many lights as the limit allows");

@@ -23,6 +23,7 @@ fn frame(width: u32, height: u32, n: u32) -> Frame {
         normals: vec![Vec3::Z; 3],
         colors: None,
         indices: vec![0, 1, 2],
+        ..Default::default()
     };
     Frame {
         output: Output { width, height, ..Output::default() },
@@ -32,6 +33,7 @@ fn frame(width: u32, height: u32, n: u32) -> Frame {
             transform: Mat4::IDENTITY,
             material: Material::default(),
             shading: ShadingMode::Phong,
+            textures: material::Textures::NONE,
         }],
         ..Frame::default()
     }

@@ -162,6 +162,7 @@ fn gather_draws(
             transform: m,
             material: mat.copied().unwrap_or_default(),
             shading: mode,
+            textures: material::Textures::NONE,
         };
         visible.push(Visible { entity: e, draw, bounds, auto });
     }

@@ -24,8 +24,8 @@
 //! let triangle = MeshHandle::new(Mesh {
 //!     positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
 //!     normals: vec![Vec3::Z; 3],
-//!     colors: None,
 //!     indices: vec![0, 1, 2],
+//!     ..Mesh::default()
 //! });
 //! let parent = world.spawn((Transform::from_translation(Vec3::new(1.0, 0.0, 0.0)),));
 //! let child = world.spawn((Transform::from_translation(Vec3::new(0.0, 1.0, 0.0)), triangle, Material::preset("jade").unwrap()));

@@ -11,6 +11,7 @@ fn triangle() -> MeshHandle {
         normals: vec![Vec3::Z; 3],
         colors: None,
         indices: vec![0, 1, 2],
+        ..Default::default()
     })
 }
 

@@ -45,6 +45,7 @@ fn world(culled: usize) -> World {
         normals: vec![Vec3::Z; 3],
         colors: None,
         indices: vec![0, 1, 2],
+        ..Default::default()
     });
     let mut w = World::new();
     w.spawn((Camera::default(),));

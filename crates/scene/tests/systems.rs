@@ -17,6 +17,7 @@ fn tri() -> MeshHandle {
         normals: vec![Vec3::Z; 3],
         colors: None,
         indices: vec![0, 1, 2],
+        ..Default::default()
     })
 }
 
@@ -193,8 +194,13 @@ fn lights_whose_range_reaches_no_visible_draw_are_dropped() {
 #[test]
 fn invalid_meshes_and_lights_are_reported_not_drawn() {
     let mut w = world();
-    let bad =
-        MeshHandle::new(Mesh { positions: vec![Vec3::ZERO], normals: vec![], colors: None, indices: vec![0, 0, 0] });
+    let bad = MeshHandle::new(Mesh {
+        positions: vec![Vec3::ZERO],
+        normals: vec![],
+        colors: None,
+        indices: vec![0, 0, 0],
+        ..Default::default()
+    });
     w.spawn((bad, Name("bad mesh".into())));
     w.spawn((MeshHandle::new(Mesh::default()), Name("empty".into())));
     // Zero scale collapses the spot direction: invalid in world space.

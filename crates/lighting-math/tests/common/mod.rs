@@ -110,7 +110,14 @@ pub fn batch(lighting: &Lighting, level: SimdLevel, points: &[Point], surface: &
     let (px, py, pz) = (col(&|p| p.position.x), col(&|p| p.position.y), col(&|p| p.position.z));
     let (nx, ny, nz) = (col(&|p| p.normal.x), col(&|p| p.normal.y), col(&|p| p.normal.z));
     let back: Vec<bool> = points.iter().map(|p| p.back).collect();
-    let input = BatchInput { position: [&px, &py, &pz], normal: [&nx, &ny, &nz], back_facing: &back, tint: None };
+    let input = BatchInput {
+        position: [&px, &py, &pz],
+        normal: [&nx, &ny, &nz],
+        back_facing: &back,
+        tint: None,
+        ambient_tint: None,
+        emissive_tint: None,
+    };
     let (mut r, mut g, mut b) = (vec![0.0; points.len()], vec![0.0; points.len()], vec![0.0; points.len()]);
     lighting.shade_batch(level, &input, surface, [&mut r, &mut g, &mut b]).expect("equal lengths");
     (0..points.len()).map(|i| Vec3::new(r[i], g[i], b[i])).collect()

@@ -2,6 +2,7 @@
 
 use super::{Mesh, ShadingMode};
 use crate::material::Material;
+use crate::texture::Textures;
 use glam::{Mat3, Mat4};
 use std::sync::Arc;
 
@@ -16,9 +17,16 @@ pub struct Draw {
     pub material: Material,
     /// How the draw is shaded.
     pub shading: ShadingMode,
+    /// The material's textures ([`Textures::NONE`] for none).
+    pub textures: Textures,
 }
 
 impl Draw {
+    /// An untextured draw.
+    pub fn new(mesh: Arc<Mesh>, transform: Mat4, material: Material, shading: ShadingMode) -> Draw {
+        Draw { mesh, transform, material, shading, textures: Textures::NONE }
+    }
+
     /// The normal matrix: the inverse transpose of the transform's upper 3×3 (the identity
     /// when that is singular or non-finite, so normals stay finite).
     pub fn normal_matrix(&self) -> Mat3 {

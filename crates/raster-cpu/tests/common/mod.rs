@@ -10,7 +10,7 @@ use std::sync::Arc;
 
 /// A draw of `mesh` with `transform`, `material` and `mode`.
 pub fn draw(mesh: Mesh, transform: Mat4, material: Material, mode: ShadingMode) -> Draw {
-    Draw { mesh: Arc::new(mesh), transform, material, shading: mode }
+    Draw { mesh: Arc::new(mesh), transform, material, shading: mode, textures: material::Textures::NONE }
 }
 
 /// A shiny material.

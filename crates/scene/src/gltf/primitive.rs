@@ -113,7 +113,7 @@ pub fn read(prim: &Primitive, buffers: &[Vec<u8>], what: &str) -> Result<Primiti
     };
     let indices = triangulate(mode, &indices)?;
     let normals = normals.unwrap_or_else(|| compute_normals(&positions, &indices));
-    let mesh = Mesh { positions, normals, colors, indices };
+    let mesh = Mesh { positions, normals, colors, indices, ..Mesh::default() };
     mesh.validate().map_err(|e| e.to_string())?;
     Ok(PrimitiveOut::Mesh(mesh))
 }
