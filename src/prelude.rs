@@ -1,7 +1,7 @@
 //! One import for a game: `use kappa::prelude::*;`.
 //!
 //! It brings the scene and its components, lights and their options, materials and presets,
-//! the backend-neutral frame types, the procedural [`shapes`], the backend choice, and glam's
+//! textures and samplers, the backend-neutral frame types, the procedural [`shapes`], the backend choice, and glam's
 //! vector types.
 //!
 //! ```
@@ -22,6 +22,7 @@ pub use crate::input::{Control, Input, Key};
 pub use crate::{Backend, BackendChoice, Error, Selected, render_scene, save_png, select_backend};
 pub use lighting_math::{Attenuation, Cone, Light, LightKind, LightingOptions, Specular, TermSet, Viewer};
 pub use material::shapes;
+pub use material::texture::{ColorSpace, Filter, NormalMap, Sampler, Texture, TextureRef, Textures, UvTransform, Wrap};
 pub use material::{Camera, Encoding, Extras, Frame, Material, Mesh, Output, Rendered, ShadingMode};
 pub use scene::glam::{DMat4, DVec3, Mat3, Mat4, Quat, Vec2, Vec3, Vec4};
 pub use scene::hecs::{Entity, World};
