@@ -74,6 +74,7 @@ mod shade;
 mod simd;
 #[doc(hidden)]
 pub mod testing;
+mod texturing;
 mod tile;
 mod tri;
 mod vertex;

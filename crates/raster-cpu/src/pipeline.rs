@@ -13,6 +13,7 @@ use crate::rows::TileImage;
 use crate::setup::{CHUNK_TRIS, Chunk, DrawInfo, SetupCtx, setup_chunk};
 use crate::shade::{self, NONE, ShadeCtx, TileCounts};
 use crate::simd::multiversion;
+use crate::texturing::{self, TexFlags};
 use crate::tile::{BLOCK, Grid, Part, TileRect, TileScratch, kind, plan, slot};
 use crate::tri::LOCAL_BITS;
 use crate::vertex::{self, Vertices, Viewport};
@@ -94,6 +95,7 @@ fn geometry(frame: &Frame, precision: Precision, buf: &mut Buffers, stats: &mut 
             has_tint: draw.mesh.colors.is_some(),
             valid,
             base: total as u32,
+            tex: TexFlags::of(draw),
         });
         if valid {
             total += draw.mesh.positions.len();
@@ -119,6 +121,10 @@ fn geometry(frame: &Frame, precision: Precision, buf: &mut Buffers, stats: &mut 
             continue;
         }
         triangles_in += n;
+        if info.tex.cut {
+            // Alpha-masked below its cutoff everywhere (no base texture): nothing to draw.
+            continue;
+        }
         for c in 0..chunks {
             if buf.chunks.len() <= buf.n_chunks {
                 buf.chunks.push(Chunk::default());
@@ -159,6 +165,9 @@ fn valid_mesh(mesh: &material::Mesh) -> bool {
     let n = mesh.positions.len();
     mesh.normals.len() == n
         && mesh.colors.as_ref().is_none_or(|c| c.len() == n)
+        && mesh.uv0.as_ref().is_none_or(|c| c.len() == n)
+        && mesh.uv1.as_ref().is_none_or(|c| c.len() == n)
+        && mesh.tangents.as_ref().is_none_or(|c| c.len() == n)
         && mesh.indices.len().is_multiple_of(3)
         && mesh.indices.par_chunks(1 << 16).all(|c| c.iter().all(|i| (*i as usize) < n))
 }
@@ -168,17 +177,24 @@ fn light_vertices(frame: &Frame, precision: Precision, buf: &mut Buffers, total:
     let Buffers { infos, verts, lighting, draw_lighting, culler, .. } = buf;
     draw_lighting.resize_with(frame.draws.len().max(draw_lighting.len()), || (Lighting::default(), false));
     let gouraud = infos.iter().any(|i| i.valid && i.mode == ShadingMode::Gouraud);
+    let textured = infos.iter().any(|i| i.valid && i.mode == ShadingMode::Gouraud && i.tex.shade);
     let two_sided = frame.lighting.two_sided;
     let fast = matches!(precision, Precision::Fast(_));
+    let sized = |on: bool| if on { total } else { 0 };
     if gouraud {
         if fast {
             vertex::resize(&mut verts.front, total, glam::Vec3::ZERO);
-            vertex::resize(&mut verts.back, if two_sided { total } else { 0 }, glam::Vec3::ZERO);
+            vertex::resize(&mut verts.back, sized(two_sided), glam::Vec3::ZERO);
         } else {
             vertex::resize(&mut verts.front64, total, glam::DVec3::ZERO);
-            vertex::resize(&mut verts.back64, if two_sided { total } else { 0 }, glam::DVec3::ZERO);
+            vertex::resize(&mut verts.back64, sized(two_sided), glam::DVec3::ZERO);
         }
     }
+    // The unscaled parts of textured Gouraud draws (empty when there is none).
+    vertex::resize(&mut verts.front_rest, sized(fast && textured), glam::Vec3::ZERO);
+    vertex::resize(&mut verts.back_rest, sized(fast && textured && two_sided), glam::Vec3::ZERO);
+    vertex::resize(&mut verts.front_rest64, sized(!fast && textured), glam::DVec3::ZERO);
+    vertex::resize(&mut verts.back_rest64, sized(!fast && textured && two_sided), glam::DVec3::ZERO);
     for info in infos.iter().filter(|i| i.valid) {
         let d = info.index as usize;
         let draw = &frame.draws[d];
@@ -356,7 +372,12 @@ fn render_tile_impl(
                 // A part of a heavy tile: the triangles outside it are skipped by their bounds.
                 let outside = b[0] > local[2] || b[2] < local[0] || b[1] > local[3] || b[3] < local[1];
                 if whole || !outside {
-                    resolve(ctx.tri(id), id, &rect, &mut s.z, &mut s.ids);
+                    let tri = ctx.tri(id);
+                    if tri.masked {
+                        texturing::resolve_masked(ctx, tri, id, &rect, &mut s.z, &mut s.ids);
+                    } else {
+                        resolve(tri, id, &rect, &mut s.z, &mut s.ids);
+                    }
                 }
             }
         }

@@ -13,7 +13,8 @@ use crate::simd::multiversion;
 use crate::tile::Grid;
 use crate::tri::{DepthPlane, Edge, SUBPIXEL, Tri};
 use crate::vertex::{Projected, Vertices, Viewport};
-use glam::{DVec3, DVec4, Vec3};
+use crate::texturing::{TexFlags, split_surfaces, split_terms};
+use glam::{DVec3, DVec4, Vec2, Vec3, Vec4};
 use lighting_math::{BatchInput, Lighting, Surface};
 use material::{Draw, ShadingMode};
 
@@ -54,6 +55,8 @@ pub(crate) struct DrawInfo {
     pub valid: bool,
     /// The draw's first vertex in the frame's vertex buffers.
     pub base: u32,
+    /// What its textures ask of the pipeline.
+    pub tex: TexFlags,
 }
 
 /// A vertex made by clipping: the original triangle's attributes at its barycentric position.
@@ -65,10 +68,19 @@ pub(crate) struct ClipVertex {
     pub normal: Vec3,
     /// Vertex colour (diffuse tint).
     pub tint: Vec3,
-    /// Gouraud colour, for the triangle's facing.
+    /// Gouraud colour, for the triangle's facing (of a textured draw: the part the base
+    /// texture scales).
     pub color: Vec3,
     /// `color` of the reference.
     pub color64: DVec3,
+    /// Textured Gouraud draws: the part of the colour the base texture does not scale.
+    pub rest: Vec3,
+    /// `rest` of the reference.
+    pub rest64: DVec3,
+    /// Textured draws: texture coordinates of both sets (zero for a set the mesh lacks).
+    pub uv: [Vec2; 2],
+    /// Normal-mapped draws: the model-space tangent and handedness.
+    pub tangent: Vec4,
     /// 1/w, in `f64` (the reference's).
     pub inv_w: f64,
 }
@@ -100,6 +112,9 @@ pub(crate) struct Chunk {
     pub clip_verts: Vec<ClipVertex>,
     /// The triangles by tile.
     pub bins: ChunkBins,
+    /// Flat textured draws: per triangle, the part of its colour the base texture does not
+    /// scale (`Tri::flat` holds the part it scales).
+    pub flat_rest: Vec<[f32; 3]>,
     flat: FlatBatch,
 }
 
@@ -138,6 +153,7 @@ fn setup_chunk_impl(
 ) {
     chunk.tris.clear();
     chunk.clip_verts.clear();
+    chunk.flat_rest.clear();
     let f = &mut chunk.flat;
     f.slot.clear();
     for v in f.pos.iter_mut().chain(f.nrm.iter_mut()).chain(f.tint.iter_mut()) {
@@ -154,7 +170,15 @@ fn setup_chunk_impl(
     if info.mode == ShadingMode::Flat
         && let Precision::Fast(level) = ctx.precision
     {
-        shade_flat(level, lighting, &info.surface, info.has_tint, chunk);
+        if info.tex.shade {
+            let (scaled, rest) = split_surfaces(&info.surface, info.tex.ambient);
+            shade_flat(level, lighting, &rest, info.has_tint, chunk);
+            let Chunk { tris, flat_rest, .. } = chunk;
+            flat_rest.extend(tris.iter().map(|t| t.flat));
+            shade_flat(level, lighting, &scaled, info.has_tint, chunk);
+        } else {
+            shade_flat(level, lighting, &info.surface, info.has_tint, chunk);
+        }
     }
     let t = std::time::Instant::now();
     let Chunk { bins, tris, .. } = chunk;
@@ -279,16 +303,31 @@ fn clip_vertex(ctx: &SetupCtx, src: &Source, cv: &ClipVert, inv_w: f64, back_fac
         None => DVec3::ONE,
     };
     let gouraud = src.info.mode == ShadingMode::Gouraud;
+    let reference = ctx.precision == Precision::Reference;
+    let (tex, rest) = (src.info.tex.shade || src.info.tex.mask, gouraud && src.info.tex.shade);
+    let mesh = &*src.draw.mesh;
+    let local = |g: usize| g - src.info.base as usize;
+    let uv = |set: u32| match mesh.uv(set) {
+        Some(uv) if tex => lerp(&|g| uv[local(g)].as_dvec2().extend(0.0)).truncate().as_vec2(),
+        _ => Vec2::ZERO,
+    };
+    let tangent = match &mesh.tangents {
+        Some(t) if src.info.tex.normal => {
+            let w: DVec4 = (0..3).filter(|&j| cv.bary[j] != 0.0).map(|j| t[local(src.g[j])].as_dvec4() * cv.bary[j]).sum();
+            w.as_vec4()
+        }
+        _ => Vec4::ZERO,
+    };
     ClipVertex {
         world: lerp(&|g| v.world[g].as_dvec3()).as_vec3(),
         normal: lerp(&|g| v.normal[g].as_dvec3()).as_vec3(),
         tint: lerp(&tint).as_vec3(),
         color: if gouraud { lerp(&|g| v.color(g, back_facing).as_dvec3()).as_vec3() } else { Vec3::ZERO },
-        color64: if gouraud && ctx.precision == Precision::Reference {
-            lerp(&|g| v.color64(g, back_facing))
-        } else {
-            DVec3::ZERO
-        },
+        color64: if gouraud && reference { lerp(&|g| v.color64(g, back_facing)) } else { DVec3::ZERO },
+        rest: if rest { lerp(&|g| v.rest(g, back_facing).as_dvec3()).as_vec3() } else { Vec3::ZERO },
+        rest64: if rest && reference { lerp(&|g| v.rest64(g, back_facing)) } else { DVec3::ZERO },
+        uv: [uv(0), uv(1)],
+        tangent,
         inv_w,
     }
 }
@@ -326,9 +365,17 @@ fn finish_flat(ctx: &SetupCtx, src: &Source, back_facing: bool, before: usize, c
         }
         Precision::Reference => {
             let s = src.info.surface.tinted(tint);
-            let c = src.lighting.shade_f64(centroid, n, back_facing, &s).sum_of(src.lighting.options().terms);
+            let terms = src.lighting.shade_f64(centroid, n, back_facing, &s);
+            let set = src.lighting.options().terms;
+            let (c, rest) = match src.info.tex.shade {
+                true => split_terms(&terms, set, src.info.tex.ambient),
+                false => (terms.sum_of(set), DVec3::ZERO),
+            };
             for t in &mut chunk.tris[before..] {
                 t.flat = c.as_vec3().to_array();
+                if src.info.tex.shade {
+                    chunk.flat_rest.push(rest.as_vec3().to_array());
+                }
             }
         }
     }
@@ -382,6 +429,7 @@ fn build(
         mode: src.info.mode,
         back_facing,
         clipped,
+        masked: src.info.tex.mask,
     })
 }
 

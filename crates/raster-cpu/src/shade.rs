@@ -5,13 +5,16 @@
 //!    visible in the group, the perspective-correct barycentrics of all 16 lanes are computed
 //!    from the triangle's edge functions, and the lanes it owns receive its interpolated
 //!    attributes — the final colour for flat and Gouraud pixels; position, normal, tint and
-//!    draw for per-pixel ones. Every attribute is one loop over the lanes, so adding one (texture
-//!    coordinates, say) is one more loop.
+//!    draw for per-pixel ones. Every attribute is one loop over the lanes. Triangles of textured
+//!    draws take [`crate::texturing::interpolate`] instead (chosen per triangle): texture
+//!    coordinates and their derivatives, the texels, and from them the final colour (flat,
+//!    Gouraud) or the per-pixel modulations and normal (Phong).
 //! 2. **Lighting**, block by block (16×16): the lights that may reach the block's per-pixel
 //!    points are culled ([`crate::lights`]), and runs of block rows are lit in one
 //!    [`Lighting::shade_batch`] call per material, straight from the buffers (no gather).
 //!
-//! The reference path lights each pixel in `f64`, one at a time.
+//! The reference path lights each pixel in `f64`, one at a time (textured triangles through
+//! [`crate::texturing::reference_pixel`]).
 
 // Lane loops index several arrays in step (LLVM vectorizes them); iterators would hide that.
 #![allow(clippy::needless_range_loop)]
@@ -20,6 +23,7 @@ use crate::precision::Precision;
 use crate::setup::{Chunk, ClipVertex, DrawInfo};
 use crate::simd::LANES;
 use crate::tile::{BLOCK, BLOCK_PX, BLOCKS, TILE_PX, TileRect, TileScratch, group_origin, kind, slot};
+use crate::texturing;
 use crate::tri::{Tri, split_id};
 use crate::vertex::Vertices;
 use glam::{DVec3, Vec3};
@@ -85,31 +89,34 @@ impl TileCounts {
 }
 
 /// Entries of the attribute pass's cache of prepared triangles.
-const PREP_CACHE: usize = 64;
+pub(crate) const PREP_CACHE: usize = 64;
 
 /// A triangle's data for the attribute pass, gathered once per triangle and tile.
-struct Prep {
-    id: u32,
-    mode: ShadingMode,
-    draw: u32,
-    has_tint: bool,
-    edges: [crate::tri::Edge; 3],
-    inv_w: [f32; 3],
-    flat: [f32; 3],
-    world: [Vec3; 3],
-    normal: [Vec3; 3],
-    tint: [Vec3; 3],
-    color: [Vec3; 3],
+pub(crate) struct Prep {
+    pub id: u32,
+    pub mode: ShadingMode,
+    pub draw: u32,
+    pub has_tint: bool,
+    /// The draw is textured: its texture data is in the scratch's `tex_prep` at the same slot.
+    pub textured: bool,
+    pub edges: [crate::tri::Edge; 3],
+    pub inv_w: [f32; 3],
+    pub flat: [f32; 3],
+    pub world: [Vec3; 3],
+    pub normal: [Vec3; 3],
+    pub tint: [Vec3; 3],
+    pub color: [Vec3; 3],
 }
 
 /// A vertex's attributes: from the frame's buffers, or a clipped triangle's own.
-struct VertexAttr {
-    world: Vec3,
-    normal: Vec3,
-    tint: Vec3,
+pub(crate) struct VertexAttr {
+    pub world: Vec3,
+    pub normal: Vec3,
+    pub tint: Vec3,
 }
 
-fn vertex(ctx: &ShadeCtx, id: u32, tri: &Tri, k: usize) -> VertexAttr {
+/// The attributes of vertex `k` of triangle `id`.
+pub(crate) fn vertex(ctx: &ShadeCtx, id: u32, tri: &Tri, k: usize) -> VertexAttr {
     let v = tri.verts[k] as usize;
     if tri.clipped {
         let cv: &ClipVertex = &ctx.chunks[split_id(id).0].clip_verts[v];
@@ -130,6 +137,7 @@ fn prep(ctx: &ShadeCtx, id: u32) -> Prep {
         mode: tri.mode,
         draw: tri.draw,
         has_tint: ctx.infos[tri.draw as usize].has_tint,
+        textured: ctx.infos[tri.draw as usize].tex.shade,
         edges: tri.edges,
         inv_w: tri.inv_w,
         flat: tri.flat,
@@ -193,12 +201,24 @@ pub(crate) fn attributes(ctx: &ShadeCtx, rect: &TileRect, s: &mut TileScratch) -
                 eq |= ((*id == t) as u32) << j;
             }
             rem &= !eq;
-            let entry = &mut cache[t as usize % PREP_CACHE];
+            let c = t as usize % PREP_CACHE;
+            let entry = &mut cache[c];
             let p = match entry {
                 Some(p) if p.id == t => p,
-                _ => entry.insert(prep(ctx, t)),
+                _ => {
+                    let p = prep(ctx, t);
+                    if p.textured {
+                        s.tex_prep[c] = texturing::prep(ctx, t, ctx.tri(t));
+                    }
+                    entry.insert(p)
+                }
             };
-            interpolate(p, px0, py, &ids, slot0, s);
+            if p.textured {
+                let tp = s.tex_prep[c];
+                texturing::interpolate(ctx, p, &tp, px0, py, &ids, slot0, s);
+            } else {
+                interpolate(p, px0, py, &ids, slot0, s);
+            }
         }
     }
     visible
@@ -256,11 +276,11 @@ fn interpolate(p: &Prep, px0: i64, py: i64, ids: &[u32; LANES], slot0: usize, s:
 }
 
 /// The lanes of a lane group that one triangle owns: all-ones bits in its lanes, zero elsewhere.
-struct Lanes([u32; LANES]);
+pub(crate) struct Lanes(pub [u32; LANES]);
 
 impl Lanes {
     #[inline(always)]
-    fn of(ids: &[u32; LANES], id: u32) -> Lanes {
+    pub(crate) fn of(ids: &[u32; LANES], id: u32) -> Lanes {
         let mut m = [0u32; LANES];
         for j in 0..LANES {
             m[j] = ((ids[j] == id) as u32).wrapping_neg();
@@ -274,7 +294,7 @@ impl Lanes {
 /// coordinate, a constant colour), where `v0·b0 + v1·b1 + v2·b2` is off by the rounding of
 /// `b0 + b1 + b2` (an ulp that decides the sign of N·L for a light in the surface's plane).
 #[inline(always)]
-fn lerp_into(dst: &mut [f32], m: &Lanes, b: &[[f32; LANES]; 3], v: [f32; 3]) {
+pub(crate) fn lerp_into(dst: &mut [f32], m: &Lanes, b: &[[f32; LANES]; 3], v: [f32; 3]) {
     let Ok(dst) = <&mut [f32; LANES]>::try_from(dst) else { return };
     let (d1, d2) = (v[1] - v[0], v[2] - v[0]);
     for j in 0..LANES {
@@ -292,7 +312,7 @@ fn sel_const(dst: &mut [f32], m: &Lanes, v: f32) {
 }
 
 #[inline(always)]
-fn sel_const_u8(dst: &mut [u8], m: &Lanes, v: u8) {
+pub(crate) fn sel_const_u8(dst: &mut [u8], m: &Lanes, v: u8) {
     let Ok(dst) = <&mut [u8; LANES]>::try_from(dst) else { return };
     for j in 0..LANES {
         let mk = m.0[j] as u8;
@@ -328,7 +348,7 @@ fn light_block(ctx: &ShadeCtx, level: SimdLevel, b: usize, s: &mut TileScratch, 
         return;
     }
     let base = b * BLOCK_PX;
-    let TileScratch { kind: kinds, draw, pos, nrm, tint, color, out, lighting: culled, culler, .. } = s;
+    let TileScratch { kind: kinds, draw, pos, nrm, tint, amb, emi, color, out, lighting: culled, culler, .. } = s;
     // Bounds of the block's per-pixel positions and normals, for culling: per lane first
     // (vertical minima and maxima, which vectorize), then across the lanes.
     let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
@@ -379,7 +399,7 @@ fn light_block(ctx: &ShadeCtx, level: SimdLevel, b: usize, s: &mut TileScratch, 
             }
             let range = row..base + end * BLOCK;
             let lit: u32 = rows[r..end].iter().map(|b| b.count_ones()).sum();
-            shade_run(ctx, level, lighting, first, &range, [pos, nrm, tint], out);
+            shade_run(ctx, level, lighting, first, &range, [pos, nrm, tint, amb, emi], out);
             copy_out(color, out, &range, kinds, draw, first);
             counts.lanes += range.len();
             counts.lit += lit as usize;
@@ -396,7 +416,7 @@ fn light_block(ctx: &ShadeCtx, level: SimdLevel, b: usize, s: &mut TileScratch, 
                         left &= !(1 << j);
                     }
                 }
-                shade_run(ctx, level, lighting, d, &range, [pos, nrm, tint], out);
+                shade_run(ctx, level, lighting, d, &range, [pos, nrm, tint, amb, emi], out);
                 copy_out(color, out, &range, kinds, draw, d);
                 counts.lanes += BLOCK;
             }
@@ -418,7 +438,8 @@ fn uniform(draws: &[u32], bits: u32, d: u32) -> bool {
     same
 }
 
-type Attrs<'a> = [&'a Box<[[f32; TILE_PX]; 3]>; 3];
+/// The per-pixel inputs: position, normal, tint (m_d), ambient and emissive modulations.
+type Attrs<'a> = [&'a Box<[[f32; TILE_PX]; 3]>; 5];
 
 /// Lights the slots `range` with draw `d`'s material into `out[..range.len()]`.
 #[inline(always)]
@@ -428,7 +449,7 @@ fn shade_run(
     lighting: &Lighting,
     d: u32,
     range: &core::ops::Range<usize>,
-    [pos, nrm, tint]: Attrs,
+    [pos, nrm, tint, amb, emi]: Attrs,
     out: &mut [[f32; BLOCK_PX]; 3],
 ) {
     let info = &ctx.infos[d as usize];
@@ -439,9 +460,9 @@ fn shade_run(
         position: sl(pos, range),
         normal: sl(nrm, range),
         back_facing: &[],
-        tint: info.has_tint.then(|| sl(tint, range)),
-        ambient_tint: None,
-        emissive_tint: None,
+        tint: (info.has_tint || info.tex.base).then(|| sl(tint, range)),
+        ambient_tint: info.tex.ambient.then(|| sl(amb, range)),
+        emissive_tint: info.tex.emissive.then(|| sl(emi, range)),
     };
     let n = range.len();
     let [o0, o1, o2] = out;
@@ -495,6 +516,9 @@ pub(crate) fn reference(ctx: &ShadeCtx, rect: &TileRect, s: &mut TileScratch) ->
 
 fn reference_pixel(ctx: &ShadeCtx, id: u32, px: i64, py: i64) -> [f32; 3] {
     let tri = ctx.tri(id);
+    if ctx.infos[tri.draw as usize].tex.shade {
+        return texturing::reference_pixel(ctx, id, px, py);
+    }
     if tri.mode == ShadingMode::Flat {
         return tri.flat;
     }

@@ -7,6 +7,8 @@
 //! kernel, with the lights culled for that block).
 
 use crate::lights::Culler;
+use crate::shade::PREP_CACHE;
+use crate::texturing::TexPrep;
 use lighting_math::Lighting;
 
 /// Tile side in pixels.
@@ -147,7 +149,8 @@ pub(crate) mod kind {
     pub const EMPTY: u8 = 0;
     /// Final colour already in `color` (flat and Gouraud).
     pub const DONE: u8 = 1;
-    /// Per-pixel: attributes in `pos`, `nrm`, `tint`, `draw`; to be lit.
+    /// Per-pixel: attributes in `pos`, `nrm`, `tint` (and `amb`, `emi` for textured draws),
+    /// `draw`; to be lit.
     pub const LIT: u8 = 2;
 }
 
@@ -166,12 +169,18 @@ pub(crate) struct TileScratch {
     pub pos: Box<[[f32; TILE_PX]; 3]>,
     /// Normal of a per-pixel slot (flipped for two-sided back faces, not normalised).
     pub nrm: Box<[[f32; TILE_PX]; 3]>,
-    /// Vertex-colour tint of a per-pixel slot.
+    /// Diffuse modulation of a per-pixel slot: vertex colour times base texel.
     pub tint: Box<[[f32; TILE_PX]; 3]>,
+    /// Ambient modulation of a per-pixel slot of a textured draw (base texel).
+    pub amb: Box<[[f32; TILE_PX]; 3]>,
+    /// Emissive modulation of a per-pixel slot of a textured draw (emissive texel).
+    pub emi: Box<[[f32; TILE_PX]; 3]>,
     /// Linear colour.
     pub color: Box<[[f32; TILE_PX]; 3]>,
     /// Output of one lighting batch.
     pub out: Box<[[f32; BLOCK_PX]; 3]>,
+    /// Texture data of the textured triangles in the attribute pass's cache (same slots).
+    pub tex_prep: Box<[TexPrep; PREP_CACHE]>,
     /// The lights of the block being shaded.
     pub lighting: Lighting,
     /// Culls the frame's lights per block.
@@ -194,8 +203,11 @@ impl Default for TileScratch {
             pos: Box::new([[0.0; TILE_PX]; 3]),
             nrm: Box::new([[0.0; TILE_PX]; 3]),
             tint: Box::new([[1.0; TILE_PX]; 3]),
+            amb: Box::new([[1.0; TILE_PX]; 3]),
+            emi: Box::new([[1.0; TILE_PX]; 3]),
             color: Box::new([[0.0; TILE_PX]; 3]),
             out: Box::new([[0.0; BLOCK_PX]; 3]),
+            tex_prep: Box::new([TexPrep::default(); PREP_CACHE]),
             lighting: Lighting::default(),
             culler: Culler::default(),
         }

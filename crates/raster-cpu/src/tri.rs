@@ -77,6 +77,9 @@ pub(crate) struct Tri {
     pub back_facing: bool,
     /// `verts` index the chunk's clip vertices (the triangle is a piece of a clipped one).
     pub clipped: bool,
+    /// The draw's alpha mask cuts pixels in the depth resolve
+    /// ([`crate::texturing::resolve_masked`]).
+    pub masked: bool,
 }
 
 impl Tri {

@@ -9,6 +9,7 @@ use crate::clip::ClipVolume;
 use crate::lights::Culler;
 use crate::precision::Precision;
 use crate::setup::DrawInfo;
+use crate::texturing::{split_surfaces, split_terms};
 use crate::simd::{LANES, multiversion};
 use crate::tri::SUBPIXEL;
 use glam::{DVec3, DVec4, Mat3, Mat4, Vec3};
@@ -39,6 +40,15 @@ pub(crate) struct Vertices {
     pub front64: Vec<DVec3>,
     /// `back` of the `f64` reference.
     pub back64: Vec<DVec3>,
+    /// Textured Gouraud draws: the part of each vertex's front colour the base texture does
+    /// not scale (`front` then holds the part it scales; see [`crate::texturing`]).
+    pub front_rest: Vec<Vec3>,
+    /// `front_rest` of back faces.
+    pub back_rest: Vec<Vec3>,
+    /// `front_rest` of the reference.
+    pub front_rest64: Vec<DVec3>,
+    /// `back_rest` of the reference.
+    pub back_rest64: Vec<DVec3>,
     /// Each vertex projected to the screen (and classified against the clip volume) once, for
     /// every triangle that uses it.
     pub proj: Vec<Projected>,
@@ -153,6 +163,19 @@ impl Vertices {
     /// [`Vertices::color`] of the reference.
     pub fn color64(&self, v: usize, back_facing: bool) -> DVec3 {
         let side = if back_facing && !self.back64.is_empty() { &self.back64 } else { &self.front64 };
+        side.get(v).copied().unwrap_or(DVec3::ZERO)
+    }
+
+    /// The unscaled part of a textured Gouraud vertex's colour ([`Vertices::front_rest`]).
+    #[inline(always)]
+    pub fn rest(&self, v: usize, back_facing: bool) -> Vec3 {
+        let side = if back_facing && !self.back_rest.is_empty() { &self.back_rest } else { &self.front_rest };
+        side.get(v).copied().unwrap_or(Vec3::ZERO)
+    }
+
+    /// [`Vertices::rest`] of the reference.
+    pub fn rest64(&self, v: usize, back_facing: bool) -> DVec3 {
+        let side = if back_facing && !self.back_rest64.is_empty() { &self.back_rest64 } else { &self.front_rest64 };
         side.get(v).copied().unwrap_or(DVec3::ZERO)
     }
 }
@@ -275,52 +298,83 @@ pub(crate) fn cull_for_draw(world: &[Vec3], all: &Lighting, lighting: &mut Light
     culler.cull_box(all, lo, hi, lighting)
 }
 
-/// Lights the vertices of a Gouraud draw (range `base..base + n` of the buffers).
+/// Lights the vertices of a Gouraud draw (range `base..base + n` of the buffers). A textured
+/// draw's vertices are lit twice, with the two parts of [`split_surfaces`]: into
+/// `front`/`back` the part the base texture scales, into `front_rest`/`back_rest` the rest.
 pub(crate) fn light_draw(precision: Precision, draw: &Draw, info: &DrawInfo, lighting: &Lighting, v: &mut Vertices) {
     let (base, n) = (info.base as usize, draw.mesh.positions.len());
     let range = base..base + n;
     let two_sided = lighting.options().two_sided;
     let tint = draw.mesh.colors.as_deref();
-    let surface = info.surface;
+    let textured = info.tex.shade;
+    let (surface, rest) = match textured {
+        true => {
+            let (scaled, rest) = split_surfaces(&info.surface, info.tex.ambient);
+            (scaled, Some(rest))
+        }
+        false => (info.surface, None),
+    };
     match precision {
         Precision::Fast(level) => {
-            let world = &v.world[range.clone()];
-            let normal = &v.normal[range.clone()];
-            let back = if two_sided { Some(&mut v.back[range.clone()]) } else { None };
-            let front = &mut v.front[range];
-            let job = |c: usize, front: &mut [Vec3], back: Option<&mut [Vec3]>| {
-                let s = c * BATCH;
-                let t = tint.map(|t| &t[s..s + front.len()]);
-                light_batch(
-                    level,
-                    lighting,
-                    &surface,
-                    &world[s..s + front.len()],
-                    &normal[s..s + front.len()],
-                    t,
-                    front,
-                    back,
-                );
-            };
-            match back {
-                Some(back) => front
-                    .par_chunks_mut(BATCH)
-                    .zip(back.par_chunks_mut(BATCH))
-                    .enumerate()
-                    .for_each(|(c, (f, b))| job(c, f, Some(b))),
-                None => front.par_chunks_mut(BATCH).enumerate().for_each(|(c, f)| job(c, f, None)),
+            let Vertices { world, normal, front, back, front_rest, back_rest, .. } = v;
+            let (world, normal) = (&world[range.clone()], &normal[range.clone()]);
+            let job = Job { level, lighting, world, normal, tint };
+            job.run(&surface, &mut front[range.clone()], two_sided.then(|| &mut back[range.clone()]));
+            if let Some(rest) = rest {
+                job.run(&rest, &mut front_rest[range.clone()], two_sided.then(|| &mut back_rest[range.clone()]));
             }
         }
         Precision::Reference => {
-            let terms = lighting.options().terms;
+            let set = lighting.options().terms;
             for i in 0..n {
-                let s = if let Some(t) = tint { surface.tinted(t[i]) } else { surface };
+                let s = if let Some(t) = tint { info.surface.tinted(t[i]) } else { info.surface };
                 let (p, nv) = (v.world[base + i].as_dvec3(), v.normal[base + i].as_dvec3());
-                v.front64[base + i] = lighting.shade_f64(p, nv, false, &s).sum_of(terms);
-                if two_sided {
-                    v.back64[base + i] = lighting.shade_f64(p, nv, true, &s).sum_of(terms);
+                for back in [false, true] {
+                    if back && !two_sided {
+                        continue;
+                    }
+                    let terms = lighting.shade_f64(p, nv, back, &s);
+                    let (c, r) = match textured {
+                        true => split_terms(&terms, set, info.tex.ambient),
+                        false => (terms.sum_of(set), DVec3::ZERO),
+                    };
+                    let (dst, dst_rest) =
+                        if back { (&mut v.back64, &mut v.back_rest64) } else { (&mut v.front64, &mut v.front_rest64) };
+                    dst[base + i] = c;
+                    if textured {
+                        dst_rest[base + i] = r;
+                    }
                 }
             }
+        }
+    }
+}
+
+/// One Gouraud draw's vertices, to be lit in parallel batches.
+struct Job<'a> {
+    level: SimdLevel,
+    lighting: &'a Lighting,
+    world: &'a [Vec3],
+    normal: &'a [Vec3],
+    tint: Option<&'a [Vec3]>,
+}
+
+impl Job<'_> {
+    /// Lights every vertex with `surface` into `front` (and `back` when given).
+    fn run(&self, surface: &lighting_math::Surface, front: &mut [Vec3], back: Option<&mut [Vec3]>) {
+        let job = |c: usize, front: &mut [Vec3], back: Option<&mut [Vec3]>| {
+            let s = c * BATCH;
+            let t = self.tint.map(|t| &t[s..s + front.len()]);
+            let (w, nm) = (&self.world[s..s + front.len()], &self.normal[s..s + front.len()]);
+            light_batch(self.level, self.lighting, surface, w, nm, t, front, back);
+        };
+        match back {
+            Some(back) => front
+                .par_chunks_mut(BATCH)
+                .zip(back.par_chunks_mut(BATCH))
+                .enumerate()
+                .for_each(|(c, (f, b))| job(c, f, Some(b))),
+            None => front.par_chunks_mut(BATCH).enumerate().for_each(|(c, f)| job(c, f, None)),
         }
     }
 }

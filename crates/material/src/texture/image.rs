@@ -37,6 +37,35 @@ pub enum TextureError {
         /// Bytes given.
         found: usize,
     },
+    /// An explicit mip level ([`Texture::from_levels`]) is not the halving of the one before
+    /// it (each side `max(1, ⌊side / 2⌋)`), or holds the wrong number of bytes.
+    #[error("mip level {level} is {width}×{height} texels with {found} bytes: expected {expected_width}×{expected_height} texels of RGBA8")]
+    Level {
+        /// The level at fault (0 is the image).
+        level: usize,
+        /// Its width in texels.
+        width: u32,
+        /// Its height in texels.
+        height: u32,
+        /// Its bytes.
+        found: usize,
+        /// The width it must have.
+        expected_width: u32,
+        /// The height it must have.
+        expected_height: u32,
+    },
+    /// Explicit mip levels that stop before the 1×1 level, or go on after it.
+    #[error("texture of {width}×{height} texels needs {expected} mip levels, found {found}")]
+    LevelCount {
+        /// Level 0's width.
+        width: u32,
+        /// Level 0's height.
+        height: u32,
+        /// The levels of a full chain (`1 + ⌊log2(max(width, height))⌋`).
+        expected: usize,
+        /// The levels given.
+        found: usize,
+    },
 }
 
 /// One mip level: RGBA8 texels, row by row from the top.
@@ -94,6 +123,46 @@ impl Texture {
         {
             let next = downsample(last, color_space);
             levels.push(next);
+        }
+        Ok(Texture { color_space, levels })
+    }
+
+    /// A texture from explicit mip levels, level 0 first (for example a chain made by another
+    /// tool, or levels painted apart to test mip selection). Each level must be the halving of
+    /// the one before it (each side `max(1, ⌊side / 2⌋)`) with `4 · width · height` bytes, and
+    /// the chain must be full, down to 1×1.
+    ///
+    /// ```
+    /// use material::texture::{ColorSpace, Level, Texture, TextureError};
+    /// let level = |w: u32, h: u32, v: u8| Level { width: w, height: h, rgba8: vec![v; (4 * w * h) as usize] };
+    /// let t = Texture::from_levels(vec![level(4, 2, 0), level(2, 1, 100), level(1, 1, 200)], ColorSpace::Linear).unwrap();
+    /// assert_eq!(t.levels()[1].rgba8[0], 100);
+    /// let short = Texture::from_levels(vec![level(4, 2, 0), level(2, 1, 100)], ColorSpace::Linear);
+    /// assert!(matches!(short, Err(TextureError::LevelCount { expected: 3, found: 2, .. })));
+    /// ```
+    pub fn from_levels(levels: Vec<Level>, color_space: ColorSpace) -> Result<Texture, TextureError> {
+        let Some(first) = levels.first() else { return Err(TextureError::Size { width: 0, height: 0 }) };
+        let (width, height) = (first.width, first.height);
+        if width == 0 || height == 0 || width > MAX_TEXTURE_SIDE || height > MAX_TEXTURE_SIDE {
+            return Err(TextureError::Size { width, height });
+        }
+        let expected = 1 + width.max(height).ilog2() as usize;
+        if levels.len() != expected {
+            return Err(TextureError::LevelCount { width, height, expected, found: levels.len() });
+        }
+        let (mut w, mut h) = (width, height);
+        for (i, l) in levels.iter().enumerate() {
+            if l.width != w || l.height != h || l.rgba8.len() as u64 != 4 * w as u64 * h as u64 {
+                return Err(TextureError::Level {
+                    level: i,
+                    width: l.width,
+                    height: l.height,
+                    found: l.rgba8.len(),
+                    expected_width: w,
+                    expected_height: h,
+                });
+            }
+            (w, h) = ((w / 2).max(1), (h / 2).max(1));
         }
         Ok(Texture { color_space, levels })
     }
