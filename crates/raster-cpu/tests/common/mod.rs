@@ -8,6 +8,8 @@ use material::{Camera, Draw, Frame, Material, Mesh, Output, Rendered, ShadingMod
 use std::path::PathBuf;
 use std::sync::Arc;
 
+pub mod textured;
+
 /// A draw of `mesh` with `transform`, `material` and `mode`.
 pub fn draw(mesh: Mesh, transform: Mat4, material: Material, mode: ShadingMode) -> Draw {
     Draw { mesh: Arc::new(mesh), transform, material, shading: mode, textures: material::Textures::NONE }
