@@ -12,13 +12,15 @@
 //!    world-space positions, unit world normals, the projection to fixed-point screen positions
 //!    and the clip-volume outcode; for Gouraud draws the lit colour, through
 //!    [`lighting_math::Lighting::shade_batch`] (8 or 16 lanes) with the lights that may reach
-//!    the draw.
+//!    the draw (a textured draw lit twice: the part of the colour its base texture scales, and
+//!    the rest; see *Textures* below).
 //! 2. **Setup**, in parallel chunks of 2048 triangles: homogeneous clipping (only of triangles
 //!    whose vertices leave the near/far planes or the guard band), snapping to fixed point with
 //!    [`SUBPIXEL_BITS`] sub-pixel bits, facing from the screen winding (counter-clockwise is
 //!    front; swapped for mirrored transforms), optional back-face culling, degenerate and
-//!    non-finite triangles dropped; flat triangles lit in one batch per chunk. A triangle
-//!    refers to its vertices by index (nothing is copied).
+//!    non-finite triangles dropped; flat triangles lit in one batch per chunk (two for a
+//!    textured draw). A triangle refers to its vertices by index (nothing is copied); the new
+//!    vertices of clipped ones carry every attribute (texture coordinates and tangents too).
 //! 3. **Binning**: each chunk sorts its triangles into [`TILE`]×[`TILE`] tiles right after
 //!    setting them up; a tile's list is its lists in every chunk, in submission order.
 //! 4. **Tiles**, in parallel (rayon), each in block-major buffers (16×16 blocks, 16-pixel
@@ -28,15 +30,39 @@
 //!    frame; every pixel sees the same triangles in the same order, so the image is the same.
 //!    - *depth*: coverage (exact edge functions, the top-left fill rule, pixel centres at
 //!      half-integers) and the depth test (less), 16 pixels at a time, into a visibility
-//!      buffer of triangle ids;
+//!      buffer of triangle ids; triangles of alpha-masked draws pixel by pixel, each pixel
+//!      that would win kept only where its base texel's alpha passes the cutoff;
 //!    - *interpolation*: per lane group and visible triangle, perspective-correct barycentrics
-//!      from the edge functions and every attribute the mode needs, 16 lanes at a time;
+//!      from the edge functions and every attribute the mode needs, 16 lanes at a time; for a
+//!      textured triangle also the texture coordinates, their screen derivatives and the
+//!      texels, lane by lane;
 //!    - *shading*: per 16×16 block, the lights that may reach it are culled (by range, spot
 //!      cone and facing; see `lights.rs`), and runs of rows are lit in one
 //!      [`lighting_math::Lighting::shade_batch`] call per material, straight from the buffers;
 //!    - *encoding*: RGBA8 (and the extras asked for) written straight from the tile.
 //!
 //! The stages' times and counts of the last frame are in [`Renderer::last_stats`].
+//!
+//! # Textures
+//! A draw's [`material::Textures`] are drawn as their documentation says, in both precisions:
+//! - texture coordinates interpolated perspective-correctly, the set each texture names (uv
+//!   (0, 0) where the mesh lacks it), then `KHR_texture_transform`;
+//! - the level of detail per pixel from the analytic screen-space derivatives of those
+//!   coordinates, `∂u/∂x = (∂U/∂x − u·∂Q/∂x) / Q` for `u = U/Q` (U, Q the perspective planes),
+//!   mapped by the transform's linear part, through [`material::texture::level_of_detail`] and
+//!   [`material::texture::Sampler::sample`] (a GPU's 2×2-quad differences approximate it);
+//! - Phong: the base texel multiplies m_d (after the vertex colour) and m_a when
+//!   `ambient_from_base`, the emissive texel m_e, and a normal map replaces N (with the mesh's
+//!   tangents; without them it is ignored);
+//! - Gouraud and flat: the untextured lighting split into the part the base texture scales
+//!   (diffuse, and ambient when `ambient_from_base`) and the rest (specular, and ambient
+//!   otherwise), both interpolated; per pixel `scaled · base + rest + m_e · emissive`. Normal
+//!   maps are ignored;
+//! - alpha masks cut in the depth resolve (no colour, no depth), so what is behind shows.
+//!
+//! Every choice is made per draw or per triangle: an untextured draw runs the same code as
+//! before textures existed. The conventions in full are in the `texturing` module's source
+//! documentation.
 //!
 //! [`render_reference`] runs the same rasterization with `f64` interpolation and
 //! [`lighting_math::Lighting::shade_f64`]: the yardstick of the accuracy tests.

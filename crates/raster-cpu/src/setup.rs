@@ -10,10 +10,10 @@ use crate::bin::ChunkBins;
 use crate::clip::{ClipVert, Clipped, clip_coded};
 use crate::precision::Precision;
 use crate::simd::multiversion;
+use crate::texturing::{TexFlags, split_surfaces, split_terms};
 use crate::tile::Grid;
 use crate::tri::{DepthPlane, Edge, SUBPIXEL, Tri};
 use crate::vertex::{Projected, Vertices, Viewport};
-use crate::texturing::{TexFlags, split_surfaces, split_terms};
 use glam::{DVec3, DVec4, Vec2, Vec3, Vec4};
 use lighting_math::{BatchInput, Lighting, Surface};
 use material::{Draw, ShadingMode};
@@ -313,7 +313,8 @@ fn clip_vertex(ctx: &SetupCtx, src: &Source, cv: &ClipVert, inv_w: f64, back_fac
     };
     let tangent = match &mesh.tangents {
         Some(t) if src.info.tex.normal => {
-            let w: DVec4 = (0..3).filter(|&j| cv.bary[j] != 0.0).map(|j| t[local(src.g[j])].as_dvec4() * cv.bary[j]).sum();
+            let w: DVec4 =
+                (0..3).filter(|&j| cv.bary[j] != 0.0).map(|j| t[local(src.g[j])].as_dvec4() * cv.bary[j]).sum();
             w.as_vec4()
         }
         _ => Vec4::ZERO,

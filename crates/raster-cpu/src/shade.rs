@@ -22,8 +22,8 @@
 use crate::precision::Precision;
 use crate::setup::{Chunk, ClipVertex, DrawInfo};
 use crate::simd::LANES;
-use crate::tile::{BLOCK, BLOCK_PX, BLOCKS, TILE_PX, TileRect, TileScratch, group_origin, kind, slot};
 use crate::texturing;
+use crate::tile::{BLOCK, BLOCK_PX, BLOCKS, TILE_PX, TileRect, TileScratch, group_origin, kind, slot};
 use crate::tri::{Tri, split_id};
 use crate::vertex::Vertices;
 use glam::{DVec3, Vec3};

@@ -1,7 +1,7 @@
 //! Drawing the same scene again allocates nothing: every per-frame buffer (vertices, triangles,
-//! bins, tile scratch, culled lights, outputs) is reused. Counted with a global allocator
-//! wrapper over every thread (rayon's workers included); this binary holds one test only, so
-//! nothing else allocates meanwhile.
+//! bins, tile scratch, culled lights, outputs; textured draws' too) is reused. Counted with a
+//! global allocator wrapper over every thread (rayon's workers included); this binary holds one
+//! test only, so nothing else allocates meanwhile.
 
 mod common;
 
@@ -57,12 +57,26 @@ fn a_second_frame_allocates_nothing() {
             // A tinted mesh crossing the near plane (clipped every frame).
             let mut tinted = shapes::uv_sphere(1.0, 12, 6);
             tinted.colors = Some(tinted.positions.iter().map(|p| p.abs()).collect());
+            // Textured too: every texture, a mask, coordinates and tangents through clipping.
+            tinted.uv0 = Some(tinted.positions.iter().map(|p| glam::Vec2::new(p.x, p.y) * 2.0).collect());
+            tinted.tangents = Some(tinted.positions.iter().map(|p| glam::Vec4::new(-p.z, 0.0, p.x, 1.0)).collect());
+            let texels: Vec<u8> = (0..16 * 16 * 4).map(|i| (i * 37 % 256) as u8).collect();
+            let tex = Arc::new(material::texture::Texture::from_rgba8(16, 16, texels, Default::default()).unwrap());
+            let bound = material::texture::TextureRef::new(tex);
+            let textures = material::Textures {
+                base: Some(bound.clone()),
+                emissive: Some(bound.clone()),
+                normal: Some(material::texture::NormalMap { texture: bound, scale: 1.0 }),
+                alpha_cutoff: Some(0.3),
+                ..material::Textures::NONE
+            };
+            frame.draws[1].textures = textures.clone();
             frame.draws.push(material::Draw {
                 mesh: Arc::new(tinted),
                 transform: Mat4::from_translation(Vec3::new(0.0, 2.2, 5.0)),
                 material: common::shiny(Vec3::ONE),
                 shading: mode,
-                textures: material::Textures::NONE,
+                textures,
             });
             let mut r = Renderer::new();
             let mut image = Rendered { width: 0, height: 0, rgba8: Vec::new(), linear: Vec::new(), depth: Vec::new() };

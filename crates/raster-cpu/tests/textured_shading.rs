@@ -87,7 +87,8 @@ fn ambient_follows_the_base_texture_only_when_asked() {
     let tex = texture(1, 1, &[c], ColorSpace::Srgb);
     for mode in MODES {
         for from_base in [true, false] {
-            let textures = Textures { ambient_from_base: from_base, ..with_base(bound(tex.clone(), nearest(Wrap::Repeat))) };
+            let textures =
+                Textures { ambient_from_base: from_base, ..with_base(bound(tex.clone(), nearest(Wrap::Repeat))) };
             let mesh = quad(&f, (0.0, 0.0), (16.0, 16.0), 0.5, UNIT);
             let d = textured(mesh, ambient_only(ma), mode, textures);
             let want = if from_base { ma * srgb(c) } else { ma };
@@ -106,7 +107,8 @@ fn alpha_mask_cuts_colour_and_depth() {
     let textures = Textures { alpha_cutoff: Some(0.5), ..with_base(bound(tex, nearest(Wrap::Repeat))) };
     let red = Vec3::new(1.0, 0.0, 0.0);
     for mode in MODES {
-        let front = textured(quad(&f, (0.0, 0.0), (32.0, 8.0), 0.2, UNIT), ambient_only(Vec3::ONE), mode, textures.clone());
+        let front =
+            textured(quad(&f, (0.0, 0.0), (32.0, 8.0), 0.2, UNIT), ambient_only(Vec3::ONE), mode, textures.clone());
         let back = textured(quad(&f, (0.0, 0.0), (32.0, 8.0), 0.6, UNIT), ambient_only(red), mode, Textures::NONE);
         // Either order: a cut pixel writes no depth, so the quad behind is drawn after it too.
         for draws in [vec![front.clone(), back.clone()], vec![back.clone(), front.clone()]] {
@@ -142,7 +144,10 @@ fn lit(mode: ShadingMode, to_light: Vec3, map: Option<([u8; 4], f32)>, w: f32, t
     f.lights = vec![Light::directional(-to_light, Vec3::ONE, 1.0)];
     let mut mesh = quad(&f, (0.0, 0.0), (16.0, 16.0), 0.5, UNIT);
     mesh.tangents = tangents.then(|| vec![Vec4::new(1.0, 0.0, 0.0, w); 4]);
-    let normal = map.map(|(t, scale)| NormalMap { texture: bound(texture(1, 1, &[t], ColorSpace::Linear), nearest(Wrap::Repeat)), scale });
+    let normal = map.map(|(t, scale)| NormalMap {
+        texture: bound(texture(1, 1, &[t], ColorSpace::Linear), nearest(Wrap::Repeat)),
+        scale,
+    });
     let material = Material::new(Vec3::ZERO, Vec3::ONE, Vec3::ZERO, Vec3::ZERO, 1.0).unwrap();
     let d = textured(mesh, material, mode, Textures { normal, ..Textures::NONE });
     renders(f, vec![d]).map(|img| at(&img, 8, 8))
@@ -196,7 +201,9 @@ fn a_normal_map_tilts_n_as_the_equation_says() {
 fn a_normal_map_needs_tangents_and_per_pixel_shading() {
     let l = Vec3::new(1.0, 0.0, 1.0).normalize();
     let tilt = Some(([218, 128, 218, 255], 1.0));
-    for (got, want) in lit(ShadingMode::Phong, l, tilt, 1.0, false).iter().zip(lit(ShadingMode::Phong, l, None, 1.0, false)) {
+    for (got, want) in
+        lit(ShadingMode::Phong, l, tilt, 1.0, false).iter().zip(lit(ShadingMode::Phong, l, None, 1.0, false))
+    {
         close(*got, want, 0.0, "no tangents: the map is ignored");
     }
     for mode in [ShadingMode::Flat, ShadingMode::Gouraud] {

@@ -78,7 +78,8 @@ fn wrap_modes_beyond_the_unit_square() {
     ];
     for (wrap, cells) in cases {
         let mesh = quad(&f, (0.0, 0.0), (48.0, 8.0), 0.5, [Vec2::new(-1.0, 0.0), Vec2::new(2.0, 1.0)]);
-        let d = textured(mesh, ambient_only(Vec3::ONE), ShadingMode::Phong, with_base(bound(tex.clone(), nearest(wrap))));
+        let d =
+            textured(mesh, ambient_only(Vec3::ONE), ShadingMode::Phong, with_base(bound(tex.clone(), nearest(wrap))));
         for img in renders(f.clone(), vec![d]) {
             for x in 0..48 {
                 let want = if cells[x as usize / 8] == 0 { srgb(a) } else { srgb(b) };
@@ -217,7 +218,7 @@ fn coordinates_are_perspective_correct_through_clipping() {
                 let (a, b) = (common::world_at(&frame, sx, sy, 0.0), common::world_at(&frame, sx, sy, 0.5));
                 let t = a.y / (a.y - b.y);
                 let p = a + (b - a) * t;
-                if !(t > 0.0) || p.distance(frame.camera.eye) > 12.0 {
+                if t.is_nan() || t <= 0.0 || p.distance(frame.camera.eye) > 12.0 {
                     continue;
                 }
                 let (tu, tv) = (p.x / 4.0 * 8.0, p.z / 4.0 * 8.0);

@@ -39,7 +39,9 @@ pub enum TextureError {
     },
     /// An explicit mip level ([`Texture::from_levels`]) is not the halving of the one before
     /// it (each side `max(1, ⌊side / 2⌋)`), or holds the wrong number of bytes.
-    #[error("mip level {level} is {width}×{height} texels with {found} bytes: expected {expected_width}×{expected_height} texels of RGBA8")]
+    #[error(
+        "mip level {level} is {width}×{height} texels with {found} bytes: expected {expected_width}×{expected_height} texels of RGBA8"
+    )]
     Level {
         /// The level at fault (0 is the image).
         level: usize,

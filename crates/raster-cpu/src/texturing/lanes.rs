@@ -50,10 +50,11 @@ impl Bary {
             let o = if base { v[0] } else { Vec2::ZERO };
             o + d1 * w[1][j] + d2 * w[2][j]
         };
-        ([f(0, &self.b, true), f(1, &self.b, true)], [f(0, &self.dx, false), f(1, &self.dx, false)], [
-            f(0, &self.dy, false),
-            f(1, &self.dy, false),
-        ])
+        (
+            [f(0, &self.b, true), f(1, &self.b, true)],
+            [f(0, &self.dx, false), f(1, &self.dx, false)],
+            [f(0, &self.dy, false), f(1, &self.dy, false)],
+        )
     }
 
     /// Lane `j`'s blend of three vectors (difference form).

@@ -304,11 +304,7 @@ impl Bary64 {
         let inv = 1.0 / (w[0] + w[1] + w[2]);
         let (qx, qy) = (wx[0] + wx[1] + wx[2], wy[0] + wy[1] + wy[2]);
         let b = w.map(|v| v * inv);
-        Bary64 {
-            b,
-            dx: [0, 1, 2].map(|k| (wx[k] - b[k] * qx) * inv),
-            dy: [0, 1, 2].map(|k| (wy[k] - b[k] * qy) * inv),
-        }
+        Bary64 { b, dx: [0, 1, 2].map(|k| (wx[k] - b[k] * qx) * inv), dy: [0, 1, 2].map(|k| (wy[k] - b[k] * qy) * inv) }
     }
 
     /// A 2-vector attribute, its x and y derivatives (difference form, as every attribute).
