@@ -1,7 +1,9 @@
 //! The components of a kappa world.
 //!
 //! An entity is drawn when it has a [`MeshHandle`]; it takes its [`material::Material`] (or the
-//! default material) and an optional [`Shading`] override. An entity lights the scene when it
+//! default material), its [`material::Textures`] (without them, it draws untextured; their
+//! texture-coordinate sets and a normal map's tangents must be in the mesh, or the backends
+//! leave those textures out) and an optional [`Shading`] override. An entity lights the scene when it
 //! has a [`LightSource`], and views it when it has a [`material::Camera`]. Any entity may have a
 //! local [`Transform`] and a [`Parent`]; [`crate::propagate_transforms`] turns those into a
 //! [`GlobalTransform`] (model to world space) that every other system reads.

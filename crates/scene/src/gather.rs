@@ -8,7 +8,7 @@
 use glam::{DMat4, DVec3, Mat4, Vec3};
 use hecs::{Entity, World};
 use lighting_math::{Light, LightKind, LightingOptions};
-use material::{Camera, Draw, EyeSpace, Frame, Material, Output, ShadingMode};
+use material::{Camera, Draw, EyeSpace, Frame, Material, Output, ShadingMode, Textures};
 
 use crate::auto_shading::{DrawContext, MeshStats, ShadingChoice, estimate};
 use crate::bounds::{Aabb, Frustum};
@@ -130,11 +130,11 @@ fn gather_draws(
     (frustum, space): (&Frustum, &EyeSpace),
     notes: &mut Notes,
 ) -> Vec<Visible> {
-    let mut query = world.query::<(Entity, &MeshHandle, Option<&Material>, Option<&Shading>)>();
+    let mut query = world.query::<(Entity, &MeshHandle, Option<&Material>, Option<&Shading>, Option<&Textures>)>();
     let mut items: Vec<_> = query.iter().collect();
     items.sort_by_key(|(e, ..)| e.id());
     let mut visible = Vec::new();
-    for (e, handle, mat, shading) in items {
+    for (e, handle, mat, shading, textures) in items {
         let Some(m) = world_matrix(world, e) else {
             notes.skip(world, e, List::Invalid, || "on a parent cycle (no global transform)".into());
             continue;
@@ -162,7 +162,8 @@ fn gather_draws(
             transform: m,
             material: mat.copied().unwrap_or_default(),
             shading: mode,
-            textures: material::Textures::NONE,
+            // Cloning bumps the reference counts of the textures only; none without the component.
+            textures: textures.cloned().unwrap_or(Textures::NONE),
         };
         visible.push(Visible { entity: e, draw, bounds, auto });
     }

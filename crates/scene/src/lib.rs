@@ -3,7 +3,9 @@
 //!
 //! - [`components`]: [`Transform`] (local TRS) with a [`Parent`] hierarchy, [`GlobalTransform`],
 //!   [`MeshHandle`] (a shared `Arc<Mesh>`), [`material::Material`], [`LightSource`] (a light in
-//!   local space), [`material::Camera`], [`Shading`] (per-object shading mode, or `auto`).
+//!   local space), [`material::Camera`], [`Shading`] (per-object shading mode, or `auto`),
+//!   [`material::Textures`] (the textures of a drawable entity; without it, it draws
+//!   untextured).
 //! - Systems, plain functions over a [`hecs::World`]: [`propagate_transforms`], then
 //!   [`gather_frame`], which gathers the lights in world space and the draws inside the view
 //!   frustum into a [`material::Frame`] for any backend, dropping lights whose range reaches no
@@ -65,6 +67,7 @@ pub mod report;
 pub mod scene;
 pub mod scene_file;
 pub mod spawn;
+pub mod tangents;
 
 pub use auto_shading::{DEFAULT_MAX_ERROR, Estimate, MeshStats, ShadingChoice};
 pub use bounds::{Aabb, Frustum};
@@ -81,3 +84,5 @@ pub use report::{AutoChoice, GatherReport, LightCounts, ShadingCounts, Skipped};
 pub use scene::{CameraSource, LoadReport, Scene, default_lights, frame_bounds};
 pub use scene_file::{SceneFile, parse_scene, parse_scene_with};
 pub use spawn::{SpawnOptions, spawn_asset};
+/// The textures of a drawable entity (a component, beside its [`material::Material`]).
+pub use material::texture::Textures;

@@ -21,8 +21,8 @@ pub struct SpawnOptions {
 ///
 /// Every node becomes an entity (with its local [`Transform`], a [`Name`], its light as a
 /// [`LightSource`] in node space and its camera), parented to its parent node or to the root;
-/// every primitive becomes a child entity of its node with the mesh, the material and the
-/// optional shading override.
+/// every primitive becomes a child entity of its node with the mesh, the material, its
+/// [`material::Textures`] (only when it has any) and the optional shading override.
 pub fn spawn_asset(world: &mut World, asset: &GltfAsset, root: Transform, name: &str, opts: SpawnOptions) -> Entity {
     let root_e = world.spawn((root, Name(name.to_string())));
     let mut node_entities: Vec<Entity> = Vec::with_capacity(asset.nodes.len());
@@ -41,6 +41,9 @@ pub fn spawn_asset(world: &mut World, asset: &GltfAsset, root: Transform, name: 
         for (i, prim) in node.primitives.iter().enumerate() {
             let material = opts.material.unwrap_or(prim.material);
             let p = world.spawn((prim.mesh.clone(), material, Name(format!("{name}/{}/{i}", node.name)), Parent(e)));
+            if !prim.textures.is_empty() {
+                let _ = world.insert_one(p, prim.textures.clone());
+            }
             if let Some(s) = opts.shading {
                 let _ = world.insert_one(p, Shading(s));
             }

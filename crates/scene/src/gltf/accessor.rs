@@ -102,3 +102,10 @@ pub const COLORS: &[(DataType, Dimensions)] = &[
     (DataType::U16, Dimensions::Vec3),
     (DataType::U16, Dimensions::Vec4),
 ];
+
+/// Texture-coordinate types (`TEXCOORD_n`): float, or normalized unsigned byte or short.
+pub const TEXCOORDS: &[(DataType, Dimensions)] =
+    &[(DataType::F32, Dimensions::Vec2), (DataType::U8, Dimensions::Vec2), (DataType::U16, Dimensions::Vec2)];
+
+/// The tangent type (`TANGENT`): float VEC4.
+pub const TANGENTS: &[(DataType, Dimensions)] = &[(DataType::F32, Dimensions::Vec4)];

@@ -1,32 +1,41 @@
 //! glTF 2.0 loading (`.gltf` with external or embedded buffers, `.glb`).
 //!
-//! The file is parsed and validated by the `gltf` crate from a byte slice; buffers are resolved
-//! here ([`uri`]): `data:` URIs, the GLB binary chunk, and files inside the asset's folder only
-//! (no `..`, no absolute paths, no schemes such as `http:`). Every accessor is checked against
-//! its buffer before it is read ([`accessor`]), so malformed files are errors, never panics or
-//! large allocations.
+//! The file is parsed and validated by the `gltf` crate from a byte slice; buffers and images
+//! are resolved here ([`uri`]): `data:` URIs, the GLB binary chunk (and buffer views, for
+//! images), and files inside the asset's folder only (no `..`, no absolute paths, no schemes
+//! such as `http:`). Every accessor is checked against its buffer before it is read
+//! ([`accessor`]), and every image's size against the limits before it is decoded
+//! ([`images`]), so malformed files are errors, never panics or large allocations.
 //!
 //! What is loaded: every mesh node of the default scene (scene 0 when none is named), with its
 //! node transform (TRS or matrix) and hierarchy; triangle lists, strips and fans (strips and
 //! fans become lists; points and lines are skipped and reported); u8, u16 and u32 indices and
 //! non-indexed primitives; sparse accessors; normals (computed, area-weighted, when missing);
-//! `COLOR_0` vertex colours, which multiply the diffuse colour; metallic-roughness factors
-//! through [`material::Material::from_metallic_roughness`] (a primitive without a material gets
+//! `COLOR_0` vertex colours, which multiply the diffuse colour; `TEXCOORD_0` and `TEXCOORD_1`
+//! (float, or normalized unsigned byte or short); `TANGENT` (ignored, as the specification
+//! says, when `NORMAL` is missing); metallic-roughness factors through
+//! [`material::Material::from_metallic_roughness`] (a primitive without a material gets
 //! kappa's default material, 0.8 grey, rather than glTF's default fully-metallic one, which
 //! maps to no diffuse at all), the emissive factor times `KHR_materials_emissive_strength`;
-//! `KHR_lights_punctual` lights ([`light`] documents the mapping); perspective cameras. A file
-//! may require only those two extensions. Textures, skins, morph targets, animations and orthographic cameras are
-//! ignored and reported.
+//! the base colour, emissive and normal textures with their samplers, `KHR_texture_transform`
+//! and `alphaMode` `MASK` ([`textures`] documents the mapping), PNG and JPEG images decoded
+//! once per colour space and shared; MikkTSpace tangents ([`crate::tangents`]) for
+//! normal-mapped primitives without `TANGENT`; `KHR_lights_punctual` lights ([`light`]
+//! documents the mapping); perspective cameras. A file may require only those three
+//! extensions. Metallic-roughness and occlusion textures, `BLEND` (drawn opaque), skins, morph
+//! targets, animations and orthographic cameras are ignored and reported.
 
 pub mod accessor;
 pub mod images;
 pub mod light;
 pub mod primitive;
+pub mod textures;
 pub mod uri;
 
 use glam::{DMat4, Mat4, Quat, Vec3};
 use gltf::Document;
 use lighting_math::Light;
+use material::texture::Textures;
 use material::{Camera, Material, MetallicRoughness};
 use std::collections::HashMap;
 use std::path::Path;
@@ -36,6 +45,7 @@ use crate::components::{MeshHandle, Transform};
 use crate::error::{ErrorKind, LoadError, Location};
 use crate::limits::Limits;
 use primitive::PrimitiveOut;
+use textures::{KindFail, Loader};
 
 /// The far plane of a glTF perspective camera without `zfar` (an infinite projection), or
 /// 10 × `znear` when that is farther.
@@ -48,6 +58,11 @@ pub struct AssetPrimitive {
     pub mesh: MeshHandle,
     /// Its material.
     pub material: Material,
+    /// Its material's textures ([`Textures::NONE`] for none), fitted to the mesh
+    /// ([`textures::fit`]).
+    pub textures: Textures,
+    /// Where it is in the file: `meshes[.0].primitives[.1]`.
+    pub index: (usize, usize),
 }
 
 /// One node of the default scene.
@@ -72,7 +87,9 @@ pub struct AssetNode {
 pub struct GltfReport {
     /// Primitives not drawn (points, lines), with the reason.
     pub skipped_primitives: Vec<String>,
-    /// Features present in the file that kappa ignores (textures, skins, animations, …).
+    /// Features present in the file that kappa ignores (skins, animations, occlusion
+    /// textures, …), images no drawn material uses that cannot be read, and textures left out
+    /// of a primitive.
     pub ignored: Vec<String>,
 }
 
@@ -199,7 +216,8 @@ pub fn load_gltf_slice_with(bytes: &[u8], path: &Path, limits: &Limits) -> Resul
         .map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))?;
     let mut unreadable = Vec::new();
     images::check(&gltf.document, &buffers, dir, limits, &mut unreadable).map_err(|(k, p, r)| err(k, &p, r))?;
-    let mut asset = build_asset(&gltf.document, &buffers).map_err(|(p, r)| err(ErrorKind::Gltf, &p, r))?;
+    let mut loader = Loader::new(&gltf.document, &buffers, dir, limits);
+    let mut asset = build_asset(&gltf.document, &buffers, &mut loader).map_err(|(k, p, r)| err(k, &p, r))?;
     asset.report.ignored.extend(unreadable);
     let triangles = asset.triangle_count() as u64;
     Limits::check("triangles", "triangles", triangles, limits.triangles).map_err(|r| limit(("meshes".into(), r)))?;
@@ -261,7 +279,8 @@ fn check_position_accessors(root: &gltf::json::Root) -> Result<(), Fail> {
 }
 
 /// The extensions a file may require: every other one is refused.
-const SUPPORTED_EXTENSIONS: [&str; 2] = ["KHR_lights_punctual", "KHR_materials_emissive_strength"];
+const SUPPORTED_EXTENSIONS: [&str; 3] =
+    ["KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_texture_transform"];
 
 type Fail = (String, String);
 
@@ -364,28 +383,17 @@ type PrimCache = HashMap<(usize, usize), Option<AssetPrimitive>>;
 
 fn primitives_of(
     node: &gltf::Node,
-    buffers: &[Vec<u8>],
+    (buffers, loader): (&[Vec<u8>], &mut Loader),
     cache: &mut PrimCache,
     report: &mut GltfReport,
-) -> Result<Vec<AssetPrimitive>, Fail> {
+) -> Result<Vec<AssetPrimitive>, KindFail> {
     let Some(mesh) = node.mesh() else { return Ok(Vec::new()) };
     let mut out = Vec::new();
     for prim in mesh.primitives() {
         let key = (mesh.index(), prim.index());
         let entry = match cache.entry(key) {
             std::collections::hash_map::Entry::Occupied(o) => o.into_mut(),
-            std::collections::hash_map::Entry::Vacant(v) => {
-                let place = format!("meshes[{}].primitives[{}]", key.0, key.1);
-                v.insert(match primitive::read(&prim, buffers, &place).map_err(|r| (place.clone(), r))? {
-                    PrimitiveOut::Mesh(m) => {
-                        Some(AssetPrimitive { mesh: MeshHandle::new(m), material: material_of(&prim)? })
-                    }
-                    PrimitiveOut::Skipped(why) => {
-                        report.skipped_primitives.push(why);
-                        None
-                    }
-                })
-            }
+            std::collections::hash_map::Entry::Vacant(v) => v.insert(primitive_of(&prim, key, buffers, loader, report)?),
         };
         if let Some(p) = entry {
             out.push(p.clone());
@@ -394,9 +402,33 @@ fn primitives_of(
     Ok(out)
 }
 
+/// Reads primitive `key` = (mesh, primitive) with its material and textures; `None` when it
+/// is not drawn (points, lines: reported).
+fn primitive_of(
+    prim: &gltf::Primitive,
+    key: (usize, usize),
+    buffers: &[Vec<u8>],
+    loader: &mut Loader,
+    report: &mut GltfReport,
+) -> Result<Option<AssetPrimitive>, KindFail> {
+    let place = format!("meshes[{}].primitives[{}]", key.0, key.1);
+    let gltf_err = |(p, r): Fail| (ErrorKind::Gltf, p, r);
+    let mesh = match primitive::read(prim, buffers, &place).map_err(|r| (ErrorKind::Gltf, place.clone(), r))? {
+        PrimitiveOut::Mesh(m) => m,
+        PrimitiveOut::Skipped(why) => {
+            report.skipped_primitives.push(why);
+            return Ok(None);
+        }
+    };
+    let material = material_of(prim).map_err(gltf_err)?;
+    let textures = loader.material(&prim.material(), &mut report.ignored)?;
+    let (mesh, textures) =
+        textures::fit(mesh, textures, &place, &mut report.ignored).map_err(|r| (ErrorKind::Gltf, place.clone(), r))?;
+    Ok(Some(AssetPrimitive { mesh: MeshHandle::new(mesh), material, textures, index: key }))
+}
+
 fn note_ignored(doc: &Document, report: &mut GltfReport) {
     let counts = [
-        ("textures", doc.textures().count()),
         ("skins", doc.skins().count()),
         ("animations", doc.animations().count()),
     ];
@@ -410,11 +442,12 @@ fn note_ignored(doc: &Document, report: &mut GltfReport) {
     }
 }
 
-fn build_asset(doc: &Document, buffers: &[Vec<u8>]) -> Result<GltfAsset, Fail> {
+fn build_asset(doc: &Document, buffers: &[Vec<u8>], loader: &mut Loader) -> Result<GltfAsset, KindFail> {
+    let gltf_err = |(p, r): Fail| (ErrorKind::Gltf, p, r);
     let scene = doc
         .default_scene()
         .or_else(|| doc.scenes().next())
-        .ok_or(("scenes".to_string(), "the file has no scene".to_string()))?;
+        .ok_or((ErrorKind::Gltf, "scenes".to_string(), "the file has no scene".to_string()))?;
     let mut asset = GltfAsset::default();
     note_ignored(doc, &mut asset.report);
     let mut seen = vec![false; doc.nodes().count()];
@@ -428,18 +461,22 @@ fn build_asset(doc: &Document, buffers: &[Vec<u8>]) -> Result<GltfAsset, Fail> {
             Some(s) if !*s => *s = true,
             _ => {
                 return Err((
+                    ErrorKind::Gltf,
                     place,
                     "is reached twice: the node hierarchy has a cycle or a node with two parents".into(),
                 ));
             }
         }
-        let transform = node_transform(&node).map_err(|r| (place.clone(), r))?;
+        let transform = node_transform(&node).map_err(|r| (ErrorKind::Gltf, place.clone(), r))?;
         let light = match node.light() {
-            Some(l) => Some(light::map(&l).map_err(|r| (format!("KHR_lights_punctual.lights[{}]", l.index()), r))?),
+            Some(l) => Some(
+                light::map(&l)
+                    .map_err(|r| (ErrorKind::Gltf, format!("KHR_lights_punctual.lights[{}]", l.index()), r))?,
+            ),
             None => None,
         };
-        let camera = camera_of(&node, &mut asset.report)?;
-        let primitives = primitives_of(&node, buffers, &mut cache, &mut asset.report)?;
+        let camera = camera_of(&node, &mut asset.report).map_err(gltf_err)?;
+        let primitives = primitives_of(&node, (buffers, loader), &mut cache, &mut asset.report)?;
         let name = node.name().map_or_else(|| place.clone(), str::to_string);
         let me = asset.nodes.len();
         asset.nodes.push(AssetNode { name, parent, transform, primitives, light, camera });

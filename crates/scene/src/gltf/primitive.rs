@@ -1,11 +1,13 @@
-//! One glTF primitive → one [`Mesh`]: indices, triangulation, normals, vertex colours.
+//! One glTF primitive → one [`Mesh`]: indices, triangulation, normals, vertex colours, texture
+//! coordinates and tangents.
 
-use glam::Vec3;
+use glam::{Vec2, Vec3, Vec4};
 use gltf::Primitive;
+use gltf::accessor::DataType;
 use gltf::mesh::{Mode, Semantic};
 use material::Mesh;
 
-use super::accessor::{self, COLORS, INDICES, VEC3_F32};
+use super::accessor::{self, COLORS, INDICES, TANGENTS, TEXCOORDS, VEC3_F32};
 
 /// What a primitive became.
 pub enum PrimitiveOut {
@@ -49,8 +51,8 @@ pub fn compute_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
     normals.into_iter().map(|n| n.normalize_or_zero()).collect()
 }
 
-fn finite(v: &[Vec3], what: &str) -> Result<(), String> {
-    match v.iter().position(|p| !p.is_finite()) {
+fn finite<T>(v: &[T], is_finite: impl Fn(&T) -> bool, what: &str) -> Result<(), String> {
+    match v.iter().position(|p| !is_finite(p)) {
         Some(i) => Err(format!("{what}: element {i} is not finite")),
         None => Ok(()),
     }
@@ -69,7 +71,7 @@ pub fn read(prim: &Primitive, buffers: &[Vec<u8>], what: &str) -> Result<Primiti
     let n = pos_acc.count();
     let positions: Vec<Vec3> =
         reader.read_positions().ok_or_else(|| "POSITION unreadable".to_string())?.map(Vec3::from).collect();
-    finite(&positions, "POSITION")?;
+    finite(&positions, |p| p.is_finite(), "POSITION")?;
     let same_count = |acc: &gltf::Accessor, name: &str| {
         if acc.count() == n {
             Ok(())
@@ -83,7 +85,7 @@ pub fn read(prim: &Primitive, buffers: &[Vec<u8>], what: &str) -> Result<Primiti
         same_count(&acc, "NORMAL")?;
         let v: Vec<Vec3> =
             reader.read_normals().ok_or_else(|| "NORMAL unreadable".to_string())?.map(Vec3::from).collect();
-        finite(&v, "NORMAL")?;
+        finite(&v, |p| p.is_finite(), "NORMAL")?;
         normals = Some(v);
     }
     let mut colors = None;
@@ -96,7 +98,7 @@ pub fn read(prim: &Primitive, buffers: &[Vec<u8>], what: &str) -> Result<Primiti
             .into_rgb_f32()
             .map(Vec3::from)
             .collect();
-        finite(&v, "COLOR_0")?;
+        finite(&v, |p| p.is_finite(), "COLOR_0")?;
         colors = Some(v);
     }
     let indices: Vec<u32> = match prim.indices() {
@@ -112,10 +114,48 @@ pub fn read(prim: &Primitive, buffers: &[Vec<u8>], what: &str) -> Result<Primiti
         None => (0..n as u32).collect(),
     };
     let indices = triangulate(mode, &indices)?;
+    let uv0 = texcoords(prim, buffers, 0, n)?;
+    let uv1 = texcoords(prim, buffers, 1, n)?;
+    // glTF 2.0 §3.7.2.1: without NORMAL, the TANGENTs given are ignored.
+    let tangents = if normals.is_some() { tangents(prim, buffers, n)? } else { None };
     let normals = normals.unwrap_or_else(|| compute_normals(&positions, &indices));
-    let mesh = Mesh { positions, normals, colors, indices, ..Mesh::default() };
+    let mesh = Mesh { positions, normals, colors, indices, uv0, uv1, tangents };
     mesh.validate().map_err(|e| e.to_string())?;
     Ok(PrimitiveOut::Mesh(mesh))
+}
+
+/// `TEXCOORD_<set>`, if present: float, or normalized unsigned byte or short (read as
+/// `value / 255` or `value / 65535`).
+fn texcoords(prim: &Primitive, buffers: &[Vec<u8>], set: u32, n: usize) -> Result<Option<Vec<Vec2>>, String> {
+    let name = format!("TEXCOORD_{set}");
+    let Some(acc) = prim.get(&Semantic::TexCoords(set)) else { return Ok(None) };
+    accessor::check(&acc, TEXCOORDS, buffers, &name)?;
+    if acc.count() != n {
+        return Err(format!("{name}: count {} differs from POSITION's {n}", acc.count()));
+    }
+    if acc.data_type() != DataType::F32 && !acc.normalized() {
+        return Err(format!("{name} (accessor {}): integer texture coordinates must be normalized", acc.index()));
+    }
+    let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    let unreadable = || format!("{name} unreadable");
+    let v: Vec<Vec2> = reader.read_tex_coords(set).ok_or_else(unreadable)?.into_f32().map(Vec2::from).collect();
+    finite(&v, |p| p.is_finite(), &name)?;
+    Ok(Some(v))
+}
+
+/// `TANGENT`, if present: xyz as given (normalised), w made ±1 (its sign).
+fn tangents(prim: &Primitive, buffers: &[Vec<u8>], n: usize) -> Result<Option<Vec<Vec4>>, String> {
+    let Some(acc) = prim.get(&Semantic::Tangents) else { return Ok(None) };
+    accessor::check(&acc, TANGENTS, buffers, "TANGENT")?;
+    if acc.count() != n {
+        return Err(format!("TANGENT: count {} differs from POSITION's {n}", acc.count()));
+    }
+    let reader = prim.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
+    let v: Vec<Vec4> =
+        reader.read_tangents().ok_or_else(|| "TANGENT unreadable".to_string())?.map(Vec4::from).collect();
+    finite(&v, |p| p.is_finite(), "TANGENT")?;
+    let unit = |t: &Vec4| t.truncate().normalize_or(Vec3::X).extend(if t.w < 0.0 { -1.0 } else { 1.0 });
+    Ok(Some(v.iter().map(unit).collect()))
 }
 
 #[cfg(test)]
