@@ -79,10 +79,10 @@ pub use error::{ErrorKind, LoadError, Location};
 pub use gather::{FrameSettings, build_frame, build_frame_report, gather_frame, gather_frame_report, light_to_world};
 pub use gltf::{GltfAsset, GltfReport, load_gltf, load_gltf_slice, load_gltf_slice_with, load_gltf_with};
 pub use limits::Limits;
+/// The textures of a drawable entity (a component, beside its [`material::Material`]).
+pub use material::texture::Textures;
 pub use propagate::{HierarchyReport, propagate_transforms};
 pub use report::{AutoChoice, GatherReport, LightCounts, ShadingCounts, Skipped};
 pub use scene::{CameraSource, LoadReport, Scene, default_lights, frame_bounds};
 pub use scene_file::{SceneFile, parse_scene, parse_scene_with};
 pub use spawn::{SpawnOptions, spawn_asset};
-/// The textures of a drawable entity (a component, beside its [`material::Material`]).
-pub use material::texture::Textures;

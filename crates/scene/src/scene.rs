@@ -14,7 +14,7 @@ use crate::gather::{FrameSettings, build_frame, build_frame_report};
 use crate::gltf::{GltfAsset, GltfReport, load_gltf_with};
 use crate::limits::Limits;
 use crate::report::GatherReport;
-use crate::scene_file::{SceneFile, parse_scene_with};
+use crate::scene_file::{ObjectTextures, SceneFile, TextureContext, parse_scene_with};
 use crate::spawn::{SpawnOptions, spawn_asset};
 use crate::{GlobalTransform, propagate_transforms};
 
@@ -216,6 +216,7 @@ impl Scene {
             scene.world.spawn((LightSource(*l), Name(format!("light[{i}]"))));
         }
         let mut cache: HashMap<PathBuf, GltfAsset> = HashMap::new();
+        let mut object_textures = ObjectTextures::default();
         let (mut triangles, mut lights) = (0u64, file.lights.len() as u64);
         for (i, obj) in file.objects.iter().enumerate() {
             let place = format!("object[{i}].mesh");
@@ -252,8 +253,16 @@ impl Scene {
             let over = |r| LoadError::new(path, ErrorKind::Limit, format!("object[{i}]"), r).at(obj.mesh_at);
             Limits::check("triangles", "triangles in the scene", triangles, limits.triangles).map_err(over)?;
             Limits::check("lights", "lights in the scene", lights, limits.lights).map_err(over)?;
+            let cx = TextureContext { scene: path, object: i, model: &obj.mesh, limits };
+            let textured = object_textures.apply(asset, &obj.textures, &cx)?;
             let opts = SpawnOptions { material: obj.material, shading: obj.shading };
-            spawn_asset(&mut scene.world, asset, obj.transform, &format!("object[{i}]"), opts);
+            spawn_asset(
+                &mut scene.world,
+                textured.as_ref().unwrap_or(asset),
+                obj.transform,
+                &format!("object[{i}]"),
+                opts,
+            );
         }
         scene.finish_camera(file.camera);
         Ok(scene)

@@ -115,8 +115,7 @@ pub fn generate(mesh: &Mesh, set: u32) -> Result<Mesh, String> {
             }
         }
     }
-    let mut all: Vec<Vec4> =
-        chosen.iter().zip(&mesh.normals).map(|(t, n)| t.unwrap_or_else(|| fallback(*n))).collect();
+    let mut all: Vec<Vec4> = chosen.iter().zip(&mesh.normals).map(|(t, n)| t.unwrap_or_else(|| fallback(*n))).collect();
     all.extend(tangents);
     out.tangents = Some(all);
     out.validate().map_err(|e| e.to_string())?;

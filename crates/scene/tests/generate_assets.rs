@@ -3,7 +3,8 @@
 
 mod common;
 
-use common::writer::{self, Buffer, Doc, Indices, Node, Prim};
+use common::png;
+use common::writer::{self, Buffer, Doc, Image, Indices, Node, Prim};
 use material::shapes;
 use std::path::{Path, PathBuf};
 
@@ -170,6 +171,146 @@ fn primitives_doc() -> Doc {
     doc
 }
 
+/// A tangent-space normal-map texel of a height field with slopes `dh_dx` (along the image's
+/// rows, to the right) and `dh_dy` (down the image): n = normalize(−∂h/∂x, ∂h/∂y, 1), glTF's +Y
+/// being up in the image, encoded as (n + 1)/2.
+fn normal_texel(dh_dx: f32, dh_dy: f32) -> [u8; 3] {
+    let n = glam::Vec3::new(-dh_dx, dh_dy, 1.0).normalize();
+    (n * 0.5 + 0.5).to_array().map(|c| (c * 255.0).round() as u8)
+}
+
+/// `size`×`size` RGB texels of `f(x, y)`.
+fn rgb(size: u32, f: impl Fn(u32, u32) -> [u8; 3]) -> Vec<u8> {
+    (0..size).flat_map(|y| (0..size).map(move |x| (x, y))).flat_map(|(x, y)| f(x, y)).collect()
+}
+
+/// The normal-mapped cube: `material::shapes::cube` (each face maps the whole texture) without
+/// tangents, so that the loader generates them with MikkTSpace; a 4×4 tiling of terracotta and
+/// sand tiles with grout, and a normal map raising each tile into a pillow
+/// h = k·cos(πs/2)·cos(πt/2) (s, t ∈ (−1, 1) across the tile). Both images beside the file.
+fn bumpy_cube() -> (Doc, Vec<u8>, Vec<u8>) {
+    let mesh = shapes::cube(0.5);
+    let mut p = prim(mesh.clone(), false);
+    p.uv0 = Some(mesh.uv0.unwrap().iter().map(|v| v.to_array()).collect());
+    p.material = Some(0);
+    let color = rgb(64, |x, y| {
+        let (i, j) = (x % 16, y % 16);
+        if i == 0 || i == 15 || j == 0 || j == 15 {
+            [90, 90, 95]
+        } else if (x / 16 + y / 16) % 2 == 0 {
+            [200, 90, 60]
+        } else {
+            [225, 190, 130]
+        }
+    });
+    let normal = rgb(64, |x, y| {
+        let c = |i: u32| ((i % 16) as f32 + 0.5) / 8.0 - 1.0;
+        let (s, t) = (c(x) * std::f32::consts::FRAC_PI_2, c(y) * std::f32::consts::FRAC_PI_2);
+        // k·π/2 = 0.6: the steepest slope of a pillow, per unit of s.
+        normal_texel(-0.6 * s.sin() * t.cos(), -0.6 * s.cos() * t.sin())
+    });
+    let doc = Doc {
+        meshes: vec![vec![p]],
+        nodes: vec![node("bumpy cube", Some(0))],
+        roots: vec![0],
+        materials: vec![r#"{"name":"bumpy tiles","pbrMetallicRoughness":{"baseColorTexture":{"index":0},"metallicFactor":0.0,"roughnessFactor":0.5},"normalTexture":{"index":1,"scale":1.0}}"#.into()],
+        textures: vec![r#"{"source":0}"#.into(), r#"{"source":1}"#.into()],
+        images: vec![Image::Uri("bumpy_cube_color.png".into()), Image::Uri("bumpy_cube_normal.png".into())],
+        ..Doc::default()
+    };
+    (doc, png::encode(64, 64, 3, &color), png::encode(64, 64, 3, &normal))
+}
+
+/// A unit quad in XY facing +Z, centred at the origin, `uv0` = `scale`·(the whole texture,
+/// v down) + `offset`, with tangents along +X.
+fn quad(scale: f32, offset: f32, material: usize) -> Prim {
+    let corners = [[-0.5, -0.5], [0.5, -0.5], [0.5, 0.5], [-0.5, 0.5]];
+    let uv: Vec<[f32; 2]> =
+        corners.iter().map(|c| [scale * (c[0] + 0.5) + offset, scale * (0.5 - c[1]) + offset]).collect();
+    Prim {
+        positions: corners.iter().map(|c| [c[0], c[1], 0.0]).collect(),
+        normals: Some(vec![[0.0, 0.0, 1.0]; 4]),
+        uv0: Some(uv),
+        tangents: Some(vec![[1.0, 0.0, 0.0, 1.0]; 4]),
+        indices: Some(Indices::U16(vec![0, 1, 2, 0, 2, 3])),
+        mode: 4,
+        material: Some(material),
+        ..Prim::default()
+    }
+}
+
+/// Four quads in a row, one texture feature each, every image a PNG in a bufferView of the GLB:
+/// a 4×4 checker (coloured corners) clamped and nearest-sampled over uv [−0.25, 1.25]; the same
+/// image mirrored along u, trilinear, through a KHR_texture_transform; an alpha-masked cutout
+/// (cutoff 0.4) with an emissive texture on TEXCOORD_1 (the first set turned by 90°); a wave
+/// normal map with TANGENTs, read through KHR_texture_transform's texCoord override (set 1,
+/// equal to set 0) and scale 3.
+fn texture_modes() -> Doc {
+    let checker = rgb(4, |x, y| match (x, y) {
+        (0, 0) => [220, 40, 40],
+        (3, 0) => [40, 200, 60],
+        (0, 3) => [40, 80, 220],
+        (3, 3) => [230, 210, 40],
+        _ if (x + y) % 2 == 0 => [240, 240, 240],
+        _ => [30, 30, 30],
+    });
+    let cutout: Vec<u8> = (0..32u32 * 32)
+        .flat_map(|i| {
+            let (x, y) = ((i % 32) as f32 + 0.5, (i / 32) as f32 + 0.5);
+            let (dx, dy) = (x % 8.0 - 4.0, y % 8.0 - 4.0);
+            [230, 120, 40, if dx * dx + dy * dy < 9.0 { 0 } else { 255 }]
+        })
+        .collect();
+    let stripes = rgb(16, |_, y| if (y / 2) % 2 == 0 { [255, 255, 255] } else { [0, 0, 0] });
+    let waves = rgb(32, |x, _| {
+        let a = std::f32::consts::TAU * (x as f32 + 0.5) / 32.0;
+        normal_texel(0.7 * a.cos(), 0.0)
+    });
+    let view = |bytes: Vec<u8>| Image::View { bytes, mime: "image/png" };
+    let mut mask = quad(1.0, 0.0, 2);
+    mask.uv1 = mask.uv0.as_ref().map(|uv| uv.iter().map(|t| [t[1], 1.0 - t[0]]).collect());
+    let mut waves_quad = quad(1.0, 0.0, 3);
+    waves_quad.uv1 = waves_quad.uv0.clone();
+    let names = ["clamp nearest", "mirrored transformed", "mask emissive", "waves"];
+    let mut nodes = Vec::new();
+    for (i, name) in names.iter().enumerate() {
+        let mut n = node(name, Some(i));
+        n.translation = Some([1.1 * i as f32 - 1.65, 0.0, 0.0]);
+        nodes.push(n);
+    }
+    Doc {
+        meshes: vec![vec![quad(1.5, -0.25, 0)], vec![quad(1.0, 0.0, 1)], vec![mask], vec![waves_quad]],
+        nodes,
+        roots: vec![0, 1, 2, 3],
+        materials: vec![
+            r#"{"name":"clamp nearest","pbrMetallicRoughness":{"baseColorTexture":{"index":0},"metallicFactor":0.0,"roughnessFactor":0.6}}"#.into(),
+            r#"{"name":"mirrored transformed","pbrMetallicRoughness":{"baseColorTexture":{"index":1,"extensions":{"KHR_texture_transform":{"offset":[0.5,0.0],"rotation":0.3,"scale":[2.0,2.0]}}},"metallicFactor":0.0,"roughnessFactor":0.6}}"#.into(),
+            r#"{"name":"mask emissive","alphaMode":"MASK","alphaCutoff":0.4,"doubleSided":true,"pbrMetallicRoughness":{"baseColorTexture":{"index":2},"metallicFactor":0.0,"roughnessFactor":0.6},"emissiveTexture":{"index":3,"texCoord":1},"emissiveFactor":[1.0,0.6,0.2]}"#.into(),
+            r#"{"name":"waves","pbrMetallicRoughness":{"baseColorFactor":[0.6,0.7,0.9,1.0],"metallicFactor":0.0,"roughnessFactor":0.4},"normalTexture":{"index":4,"scale":0.8,"extensions":{"KHR_texture_transform":{"scale":[3.0,3.0],"texCoord":1}}}}"#.into(),
+        ],
+        textures: vec![
+            r#"{"sampler":0,"source":0}"#.into(),
+            r#"{"sampler":1,"source":0}"#.into(),
+            r#"{"source":1}"#.into(),
+            r#"{"source":2}"#.into(),
+            r#"{"sampler":2,"source":3}"#.into(),
+        ],
+        samplers: vec![
+            r#"{"magFilter":9728,"minFilter":9728,"wrapS":33071,"wrapT":33071}"#.into(),
+            r#"{"magFilter":9729,"minFilter":9987,"wrapS":33648,"wrapT":10497}"#.into(),
+            r#"{"magFilter":9729,"minFilter":9985}"#.into(),
+        ],
+        images: vec![
+            view(png::encode(4, 4, 3, &checker)),
+            view(png::encode(32, 32, 4, &cutout)),
+            view(png::encode(16, 16, 3, &stripes)),
+            view(png::encode(32, 32, 3, &waves)),
+        ],
+        extensions_used: vec!["KHR_texture_transform".into()],
+        ..Doc::default()
+    }
+}
+
 fn expected_files() -> Vec<(&'static str, Vec<u8>)> {
     let metal = |c: &str, m: f32, r: f32| {
         format!(
@@ -191,6 +332,13 @@ fn expected_files() -> Vec<(&'static str, Vec<u8>)> {
     files.push(("lights.gltf", j.into_bytes()));
     let (j, _) = writer::write(&primitives_doc(), Buffer::Embedded);
     files.push(("primitives.gltf", j.into_bytes()));
+    let (doc, color, normal) = bumpy_cube();
+    let (j, _) = writer::write(&doc, Buffer::Embedded);
+    files.push(("bumpy_cube.gltf", j.into_bytes()));
+    files.push(("bumpy_cube_color.png", color));
+    files.push(("bumpy_cube_normal.png", normal));
+    let (j, b) = writer::write(&texture_modes(), Buffer::Glb);
+    files.push(("texture_modes.glb", writer::glb(&j, &b)));
     files
 }
 

@@ -36,10 +36,12 @@ pub fn source(
     let declared = img.mime_type.as_ref().map(|m| m.0.clone());
     match (&img.buffer_view, &img.uri) {
         (Some(view), _) => {
-            let v = doc.views().nth(view.value()).ok_or_else(|| format!("bufferView {} does not exist", view.value()))?;
+            let v =
+                doc.views().nth(view.value()).ok_or_else(|| format!("bufferView {} does not exist", view.value()))?;
             let data = buffers.get(v.buffer().index()).map(Vec::as_slice).unwrap_or_default();
             let end = v.offset().saturating_add(v.length());
-            let bytes = data.get(v.offset()..end).ok_or_else(|| format!("bufferView {} lies past its buffer", v.index()))?;
+            let bytes =
+                data.get(v.offset()..end).ok_or_else(|| format!("bufferView {} lies past its buffer", v.index()))?;
             Ok((bytes.to_vec(), declared))
         }
         (None, Some(u)) => {
@@ -100,7 +102,12 @@ fn check_mime(mime: Option<&str>) -> Result<(), String> {
 /// allocation bound of 8 bytes per allowed pixel. The format is read from the content; a
 /// declared MIME type other than PNG or JPEG is refused. The error's kind is
 /// [`ErrorKind::Limit`] for a limit and [`ErrorKind::Gltf`] otherwise.
-pub fn decode(bytes: &[u8], mime: Option<&str>, space: ColorSpace, limits: &Limits) -> Result<Texture, (ErrorKind, String)> {
+pub fn decode(
+    bytes: &[u8],
+    mime: Option<&str>,
+    space: ColorSpace,
+    limits: &Limits,
+) -> Result<Texture, (ErrorKind, String)> {
     let bad = |r: String| (ErrorKind::Gltf, r);
     check_mime(mime).map_err(bad)?;
     let reader = ImageReader::new(Cursor::new(bytes)).with_guessed_format().map_err(|e| bad(e.to_string()))?;

@@ -393,7 +393,9 @@ fn primitives_of(
         let key = (mesh.index(), prim.index());
         let entry = match cache.entry(key) {
             std::collections::hash_map::Entry::Occupied(o) => o.into_mut(),
-            std::collections::hash_map::Entry::Vacant(v) => v.insert(primitive_of(&prim, key, buffers, loader, report)?),
+            std::collections::hash_map::Entry::Vacant(v) => {
+                v.insert(primitive_of(&prim, key, buffers, loader, report)?)
+            }
         };
         if let Some(p) = entry {
             out.push(p.clone());
@@ -428,10 +430,7 @@ fn primitive_of(
 }
 
 fn note_ignored(doc: &Document, report: &mut GltfReport) {
-    let counts = [
-        ("skins", doc.skins().count()),
-        ("animations", doc.animations().count()),
-    ];
+    let counts = [("skins", doc.skins().count()), ("animations", doc.animations().count())];
     for (what, n) in counts {
         if n > 0 {
             report.ignored.push(format!("{n} {what} (not supported)"));
@@ -444,10 +443,11 @@ fn note_ignored(doc: &Document, report: &mut GltfReport) {
 
 fn build_asset(doc: &Document, buffers: &[Vec<u8>], loader: &mut Loader) -> Result<GltfAsset, KindFail> {
     let gltf_err = |(p, r): Fail| (ErrorKind::Gltf, p, r);
-    let scene = doc
-        .default_scene()
-        .or_else(|| doc.scenes().next())
-        .ok_or((ErrorKind::Gltf, "scenes".to_string(), "the file has no scene".to_string()))?;
+    let scene = doc.default_scene().or_else(|| doc.scenes().next()).ok_or((
+        ErrorKind::Gltf,
+        "scenes".to_string(),
+        "the file has no scene".to_string(),
+    ))?;
     let mut asset = GltfAsset::default();
     note_ignored(doc, &mut asset.report);
     let mut seen = vec![false; doc.nodes().count()];

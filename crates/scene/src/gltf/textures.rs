@@ -132,7 +132,12 @@ impl<'a> Loader<'a> {
         Ok(t)
     }
 
-    fn read_material(&mut self, m: &gltf::Material, index: usize, notes: &mut Vec<String>) -> Result<Textures, KindFail> {
+    fn read_material(
+        &mut self,
+        m: &gltf::Material,
+        index: usize,
+        notes: &mut Vec<String>,
+    ) -> Result<Textures, KindFail> {
         let at = |slot: &str| format!("materials[{index}].{slot}");
         let pbr = m.pbr_metallic_roughness();
         let base = match pbr.base_color_texture() {
@@ -177,7 +182,8 @@ impl<'a> Loader<'a> {
         let t = slot.texture.index();
         let image = self.doc.as_json().textures.get(t).map(|t| t.source.value());
         let image = image.ok_or_else(|| fail(format!("texture {t} does not exist")))?;
-        let texture = self.image(image, space).map_err(|(k, r)| (k, slot.place.clone(), format!("textures[{t}]: {r}")))?;
+        let texture =
+            self.image(image, space).map_err(|(k, r)| (k, slot.place.clone(), format!("textures[{t}]: {r}")))?;
         let (transform, tex_coord) = match &slot.transform {
             Some(x) => (x.uv().map_err(fail)?, x.tex_coord.unwrap_or(slot.tex_coord)),
             None => (UvTransform::IDENTITY, slot.tex_coord),
@@ -220,7 +226,8 @@ pub fn fit(mesh: Mesh, mut t: Textures, place: &str, notes: &mut Vec<String>) ->
     let unread: Vec<(usize, u32)> =
         sets.iter().enumerate().filter_map(|(i, r)| r.filter(|r| !readable(r)).map(|r| (i, r.texcoord))).collect();
     for &(which, set) in &unread {
-        notes.push(format!("{place}: {} reads TEXCOORD_{set}, which the primitive lacks (not drawn)", slot_name(which)));
+        notes
+            .push(format!("{place}: {} reads TEXCOORD_{set}, which the primitive lacks (not drawn)", slot_name(which)));
         match which {
             0 => t.base = None,
             1 => t.emissive = None,
@@ -232,4 +239,30 @@ pub fn fit(mesh: Mesh, mut t: Textures, place: &str, notes: &mut Vec<String>) ->
         _ => mesh,
     };
     Ok((mesh, t))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_gltf_filter_and_wrap_maps_to_its_sampler() {
+        let json = r#"{"asset":{"version":"2.0"},"samplers":[
+            {},
+            {"magFilter":9728,"minFilter":9728,"wrapS":33071,"wrapT":33648},
+            {"magFilter":9729,"minFilter":9729,"wrapS":33648,"wrapT":10497},
+            {"minFilter":9984},{"minFilter":9985},{"minFilter":9986},{"minFilter":9987}]}"#;
+        let doc = gltf::Gltf::from_slice(json.as_bytes()).unwrap().document;
+        let s: Vec<Sampler> = doc.samplers().map(|s| sampler_of(&s)).collect();
+        use Filter::{Linear as L, Nearest as N};
+        assert_eq!(s[0], Sampler::default(), "undefined: repeat, linear, trilinear");
+        assert_eq!(
+            s[1],
+            Sampler { wrap_u: Wrap::ClampToEdge, wrap_v: Wrap::MirroredRepeat, mag: N, min: N, mipmap: None }
+        );
+        assert_eq!(s[2], Sampler { wrap_u: Wrap::MirroredRepeat, wrap_v: Wrap::Repeat, mag: L, min: L, mipmap: None });
+        let min_mip: Vec<(Filter, Option<Filter>)> = s[3..].iter().map(|s| (s.min, s.mipmap)).collect();
+        assert_eq!(min_mip, [(N, Some(N)), (L, Some(N)), (N, Some(L)), (L, Some(L))]);
+        assert!(s[3..].iter().all(|s| s.mag == L && s.wrap_u == Wrap::Repeat && s.wrap_v == Wrap::Repeat));
+    }
 }

@@ -5,4 +5,9 @@
 mod fields;
 mod parse;
 
-pub use parse::{MAX_IMAGE_SIDE, ObjectDesc, SceneFile, euler_deg, parse_scene, parse_scene_with};
+mod textures;
+
+pub use parse::{
+    MAX_IMAGE_SIDE, ObjectDesc, SceneFile, TextureFile, TextureFiles, euler_deg, parse_scene, parse_scene_with,
+};
+pub(crate) use textures::{Context as TextureContext, ObjectTextures};

@@ -30,6 +30,40 @@ pub struct ObjectDesc {
     pub shading: Option<ShadingChoice>,
     /// `[object.material]`: replaces every primitive's material.
     pub material: Option<Material>,
+    /// `[object.material]`'s texture files, and whether it set `ambient`.
+    pub textures: TextureFiles,
+}
+
+/// A texture file named in a scene file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TextureFile {
+    /// The PNG or JPEG file, resolved relative to the scene file.
+    pub path: PathBuf,
+    /// Where it is given in the scene file (for errors about the file it names).
+    pub at: Option<Location>,
+}
+
+/// The textures `[object.material]` sets on every primitive of its object (each replaces the
+/// model's texture of that kind; the others keep the model's). All read texture-coordinate set
+/// 0 with the default sampler, untransformed.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TextureFiles {
+    /// `diffuse_texture`: the base colour texture (sRGB), scaling m_d (and m_a unless
+    /// `ambient` is set).
+    pub diffuse: Option<TextureFile>,
+    /// `emissive_texture` (sRGB): scales m_e.
+    pub emissive: Option<TextureFile>,
+    /// `normal_texture` (linear): a tangent-space normal map, scale 1.
+    pub normal: Option<TextureFile>,
+    /// `ambient` was given: m_a stays as set, no base texture scales it (the model's included).
+    pub ambient_set: bool,
+}
+
+impl TextureFiles {
+    /// True when the object's textures are left as the model has them.
+    pub fn is_empty(&self) -> bool {
+        self.diffuse.is_none() && self.emissive.is_none() && self.normal.is_none() && !self.ambient_set
+    }
 }
 
 /// A parsed, validated scene file.
@@ -289,12 +323,16 @@ fn object(mut t: Fields, dir: &Path, max_error: f32) -> Result<ObjectDesc, LoadE
         return Err(t.error("scale", format!("{scale} has a zero component")));
     }
     let shading = t.choice("shading", SHADING_MODES)?.map(|c| with_bound(c, max_error));
-    let material = match t.table("material")? {
-        Some(m) => Some(material(m)?),
-        None => None,
+    let (material, textures) = match t.table("material")? {
+        Some(m) => {
+            let (m, tex) = material(m, dir)?;
+            (Some(m), tex)
+        }
+        None => (None, TextureFiles::default()),
     };
     t.finish()?;
-    Ok(ObjectDesc { mesh, mesh_at, transform: Transform { translation, rotation, scale }, shading, material })
+    let transform = Transform { translation, rotation, scale };
+    Ok(ObjectDesc { mesh, mesh_at, transform, shading, material, textures })
 }
 
 /// `rotation` (unit quaternion) or `rotation_deg` (R = Rz·Ry·Rx), exclusive.
@@ -320,7 +358,16 @@ pub fn euler_deg(x: f32, y: f32, z: f32) -> Quat {
         * Quat::from_rotation_x(x.to_radians())
 }
 
-fn material(mut t: Fields) -> Result<Material, LoadError> {
+/// A texture file field: a non-empty path, relative to the scene file's folder `dir`.
+fn texture_file<'a>(t: &mut Fields<'a>, key: &'a str, dir: &Path) -> Result<Option<TextureFile>, LoadError> {
+    let Some(p) = t.string(key)? else { return Ok(None) };
+    if p.is_empty() {
+        return Err(t.error(key, "is empty"));
+    }
+    Ok(Some(TextureFile { path: dir.join(p), at: t.location(key) }))
+}
+
+fn material(mut t: Fields, dir: &Path) -> Result<(Material, TextureFiles), LoadError> {
     let preset = match t.string("preset")? {
         Some(name) => Some(Material::preset(name).ok_or_else(|| {
             let names: Vec<&str> = material::preset_names().collect();
@@ -350,6 +397,12 @@ fn material(mut t: Fields) -> Result<Material, LoadError> {
         shininess.unwrap_or(base.shininess()),
     )
     .map_err(|e| t.error(e.field, e.reason))?;
+    let textures = TextureFiles {
+        diffuse: texture_file(&mut t, "diffuse_texture", dir)?,
+        emissive: texture_file(&mut t, "emissive_texture", dir)?,
+        normal: texture_file(&mut t, "normal_texture", dir)?,
+        ambient_set: ambient.is_some(),
+    };
     t.finish()?;
-    Ok(m)
+    Ok((m, textures))
 }

@@ -1,1 +1,2 @@
+pub mod png;
 pub mod writer;

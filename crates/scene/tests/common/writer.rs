@@ -20,6 +20,17 @@ pub struct Prim {
     /// glTF mode: 0 points, 1 lines, 4 triangles, 5 strip, 6 fan.
     pub mode: u32,
     pub material: Option<usize>,
+    /// `TEXCOORD_0` and `TEXCOORD_1` (floats).
+    pub uv0: Option<Vec<[f32; 2]>>,
+    pub uv1: Option<Vec<[f32; 2]>>,
+    /// `TANGENT` (floats, w = ±1).
+    pub tangents: Option<Vec<[f32; 4]>>,
+}
+
+/// An image: a URI (a file beside the asset), or bytes in a bufferView with their MIME type.
+pub enum Image {
+    Uri(String),
+    View { bytes: Vec<u8>, mime: &'static str },
 }
 
 #[derive(Default)]
@@ -44,6 +55,12 @@ pub struct Doc {
     pub materials: Vec<String>,
     pub lights: Vec<String>,
     pub cameras: Vec<String>,
+    /// Raw JSON objects.
+    pub textures: Vec<String>,
+    pub samplers: Vec<String>,
+    pub images: Vec<Image>,
+    /// Extensions used besides KHR_lights_punctual (written when there are lights).
+    pub extensions_used: Vec<String>,
 }
 
 pub enum Buffer<'a> {
@@ -80,6 +97,22 @@ impl Out {
             "{{\"bufferView\":{view},\"componentType\":{component},\"count\":{count},\"type\":\"{ty}\"{extra}}}"
         ));
         self.accessors.len() - 1
+    }
+
+    /// A bufferView of `bytes` with no accessor (an image); its index.
+    fn view(&mut self, bytes: &[u8]) -> usize {
+        while !self.bin.len().is_multiple_of(4) {
+            self.bin.push(0);
+        }
+        let offset = self.bin.len();
+        self.bin.extend_from_slice(bytes);
+        self.views.push(format!("{{\"buffer\":0,\"byteOffset\":{offset},\"byteLength\":{}}}", bytes.len()));
+        self.views.len() - 1
+    }
+
+    fn floats<const N: usize>(&mut self, v: &[[f32; N]], ty: &str) -> usize {
+        let bytes: Vec<u8> = v.iter().flatten().flat_map(|f| f.to_le_bytes()).collect();
+        self.push(&bytes, 5126, ty, v.len(), "")
     }
 
     fn vec3(&mut self, v: &[[f32; 3]], with_bounds: bool) -> usize {
@@ -132,6 +165,14 @@ fn prim_json(p: &Prim, out: &mut Out) -> String {
             out.push(&bytes, 5126, "VEC4", c.len(), "")
         };
         write!(attrs, ",\"COLOR_0\":{a}").unwrap();
+    }
+    for (name, uv) in [("TEXCOORD_0", &p.uv0), ("TEXCOORD_1", &p.uv1)] {
+        if let Some(uv) = uv {
+            write!(attrs, ",\"{name}\":{}", out.floats(uv, "VEC2")).unwrap();
+        }
+    }
+    if let Some(t) = &p.tangents {
+        write!(attrs, ",\"TANGENT\":{}", out.floats(t, "VEC4")).unwrap();
     }
     let mut s = format!("{{\"attributes\":{{{attrs}}},\"mode\":{}", p.mode);
     if let Some(ix) = &p.indices {
@@ -193,6 +234,14 @@ pub fn write(doc: &Doc, buffer: Buffer) -> (String, Vec<u8>) {
             format!("{{\"primitives\":[{}]}}", p.join(","))
         })
         .collect();
+    let images: Vec<String> = doc
+        .images
+        .iter()
+        .map(|i| match i {
+            Image::Uri(u) => format!("{{\"uri\":\"{u}\"}}"),
+            Image::View { bytes, mime } => format!("{{\"bufferView\":{},\"mimeType\":\"{mime}\"}}", out.view(bytes)),
+        })
+        .collect();
     while !out.bin.len().is_multiple_of(4) {
         out.bin.push(0);
     }
@@ -203,8 +252,12 @@ pub fn write(doc: &Doc, buffer: Buffer) -> (String, Vec<u8>) {
     };
     let nodes: Vec<String> = doc.nodes.iter().map(node_json).collect();
     let mut json = String::from("{\"asset\":{\"version\":\"2.0\",\"generator\":\"kappa test-asset generator\"}");
+    let lights = if doc.lights.is_empty() { None } else { Some("KHR_lights_punctual".to_string()) };
+    let used: Vec<String> = lights.into_iter().chain(doc.extensions_used.iter().cloned()).collect();
+    if !used.is_empty() {
+        write!(json, ",\"extensionsUsed\":{used:?}").unwrap();
+    }
     if !doc.lights.is_empty() {
-        json.push_str(",\"extensionsUsed\":[\"KHR_lights_punctual\"]");
         write!(json, ",\"extensions\":{{\"KHR_lights_punctual\":{{\"lights\":[{}]}}}}", doc.lights.join(",")).unwrap();
     }
     write!(json, ",\"scene\":0,\"scenes\":[{{\"nodes\":{:?}}}]", doc.roots).unwrap();
@@ -215,6 +268,11 @@ pub fn write(doc: &Doc, buffer: Buffer) -> (String, Vec<u8>) {
     }
     if !doc.cameras.is_empty() {
         write!(json, ",\"cameras\":[{}]", doc.cameras.join(",")).unwrap();
+    }
+    for (key, list) in [("textures", &doc.textures), ("samplers", &doc.samplers), ("images", &images)] {
+        if !list.is_empty() {
+            write!(json, ",\"{key}\":[{}]", list.join(",")).unwrap();
+        }
     }
     write!(json, ",\"accessors\":[{}]", out.accessors.join(",")).unwrap();
     write!(json, ",\"bufferViews\":[{}]", out.views.join(",")).unwrap();

@@ -1,0 +1,133 @@
+//! `[object.material]`'s texture files, applied to the model an object draws: the files are
+//! decoded once per colour space for the whole scene ([`crate::gltf::images::decode`], within
+//! the limits), and every primitive of the object gets them (set 0, default sampler), with
+//! MikkTSpace tangents where a normal map meets a mesh without tangents.
+
+use material::texture::{ColorSpace, NormalMap, Texture, TextureRef};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use super::parse::{TextureFile, TextureFiles};
+use crate::components::MeshHandle;
+use crate::error::{ErrorKind, LoadError};
+use crate::gltf::{GltfAsset, images};
+use crate::limits::Limits;
+
+/// The texture files of a scene and the meshes given tangents for them, shared between objects.
+#[derive(Default)]
+pub(crate) struct ObjectTextures {
+    textures: HashMap<(PathBuf, ColorSpace), Arc<Texture>>,
+    /// Meshes with generated tangents, by the address of the mesh they were made from.
+    tangents: HashMap<usize, MeshHandle>,
+}
+
+/// The scene file, the object's index and the limits, for errors and reading.
+pub(crate) struct Context<'a> {
+    /// The scene file.
+    pub scene: &'a Path,
+    /// The object's index in `[[object]]`.
+    pub object: usize,
+    /// The model the object draws.
+    pub model: &'a Path,
+    /// The limits of the load.
+    pub limits: &'a Limits,
+}
+
+impl Context<'_> {
+    fn error(&self, key: &str, file: &TextureFile, kind: ErrorKind, reason: String) -> LoadError {
+        let place = format!("object[{}].material.{key}", self.object);
+        LoadError::new(self.scene, kind, place, reason).at(file.at)
+    }
+}
+
+impl ObjectTextures {
+    /// `asset` with the texture files applied to every primitive (the asset itself when there
+    /// are none).
+    pub(crate) fn apply(
+        &mut self,
+        asset: &GltfAsset,
+        files: &TextureFiles,
+        cx: &Context,
+    ) -> Result<Option<GltfAsset>, LoadError> {
+        if files.is_empty() {
+            return Ok(None);
+        }
+        let mut load = |key: &str, file: &Option<TextureFile>, space| match file {
+            Some(f) => self.load(key, f, space, cx).map(|t| Some((key.to_string(), f.clone(), t))),
+            None => Ok(None),
+        };
+        let base = load("diffuse_texture", &files.diffuse, ColorSpace::Srgb)?;
+        let emissive = load("emissive_texture", &files.emissive, ColorSpace::Srgb)?;
+        let normal = load("normal_texture", &files.normal, ColorSpace::Linear)?;
+        let first = [&base, &emissive, &normal].into_iter().flatten().next();
+        let mut out = asset.clone();
+        for p in out.nodes.iter_mut().flat_map(|n| n.primitives.iter_mut()) {
+            if let Some((key, file, _)) = first
+                && p.mesh.mesh().uv0.is_none()
+            {
+                let (m, i) = p.index;
+                let reason = format!(
+                    "`{}` meshes[{m}].primitives[{i}] has no texture coordinates (TEXCOORD_0) to read it with",
+                    cx.model.display()
+                );
+                return Err(cx.error(key, file, ErrorKind::Field, reason));
+            }
+            let t = &mut p.textures;
+            if let Some((.., tex)) = &base {
+                t.base = Some(TextureRef::new(tex.clone()));
+            }
+            if let Some((.., tex)) = &emissive {
+                t.emissive = Some(TextureRef::new(tex.clone()));
+            }
+            if let Some((.., tex)) = &normal {
+                t.normal = Some(NormalMap { texture: TextureRef::new(tex.clone()), scale: 1.0 });
+            }
+            if files.ambient_set {
+                t.ambient_from_base = false;
+            }
+            if let Some((key, file, _)) = &normal
+                && p.mesh.mesh().tangents.is_none()
+            {
+                p.mesh = self.with_tangents(&p.mesh).map_err(|r| cx.error(key, file, ErrorKind::Field, r))?;
+            }
+        }
+        Ok(Some(out))
+    }
+
+    fn with_tangents(&mut self, mesh: &MeshHandle) -> Result<MeshHandle, String> {
+        let key = Arc::as_ptr(mesh.mesh()) as usize;
+        if let Some(m) = self.tangents.get(&key) {
+            return Ok(m.clone());
+        }
+        let m = MeshHandle::new(crate::tangents::generate(mesh.mesh(), 0)?);
+        self.tangents.insert(key, m.clone());
+        Ok(m)
+    }
+
+    /// The texture `file` (field `key`) decoded in `space`, once per scene.
+    fn load(
+        &mut self,
+        key: &str,
+        file: &TextureFile,
+        space: ColorSpace,
+        cx: &Context,
+    ) -> Result<Arc<Texture>, LoadError> {
+        if let Some(t) = self.textures.get(&(file.path.clone(), space)) {
+            return Ok(t.clone());
+        }
+        let shown = file.path.display();
+        if !file.path.is_file() {
+            return Err(cx.error(key, file, ErrorKind::Field, format!("cannot read `{shown}`: no such file")));
+        }
+        let bytes =
+            cx.limits.read(&file.path).map_err(|e| cx.error(key, file, e.kind, format!("`{shown}`: {}", e.reason)))?;
+        let texture = images::decode(&bytes, None, space, cx.limits).map_err(|(kind, r)| {
+            let kind = if kind == ErrorKind::Limit { kind } else { ErrorKind::Field };
+            cx.error(key, file, kind, format!("`{shown}`: {r}"))
+        })?;
+        let texture = Arc::new(texture);
+        self.textures.insert((file.path.clone(), space), texture.clone());
+        Ok(texture)
+    }
+}
