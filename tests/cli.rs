@@ -445,6 +445,7 @@ fn every_broken_file_fails_cleanly_through_the_command() {
             || name == "valid_triangle.gltf"
             || name == "wide_nodes.gltf"
             || name == "image_sources_missing.gltf"
+            || name == "textured_triangle.gltf"
         {
             continue;
         }

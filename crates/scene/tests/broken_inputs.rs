@@ -105,10 +105,86 @@ const CASES: &[(&str, ErrorKind, &str, &str, &str)] = &[
     ("missing_mesh.toml", ErrorKind::Field, "object[0].mesh", "no such file", "2:8"),
     ("both_rotations.toml", ErrorKind::Field, "object[0].rotation_deg", "exclusive", "4:16"),
     ("unknown_preset.toml", ErrorKind::Field, "object[0].material.preset", "\"unobtainium\" is not a preset", "4:10"),
+    (
+        "texture_index_out_of_range.gltf",
+        ErrorKind::Gltf,
+        "materials[0].pbrMetallicRoughness.baseColorTexture.index",
+        "Index out of bounds",
+        "",
+    ),
+    (
+        "texture_undecodable.gltf",
+        ErrorKind::Gltf,
+        "materials[0].pbrMetallicRoughness.baseColorTexture",
+        "textures[0]: images[0]: cannot decode the PNG image",
+        "",
+    ),
+    (
+        "texture_unsupported_mime.gltf",
+        ErrorKind::Gltf,
+        "materials[0].pbrMetallicRoughness.baseColorTexture",
+        "images[0]: MIME type `image/webp` is not supported (PNG and JPEG only)",
+        "",
+    ),
+    (
+        "texture_image_missing.gltf",
+        ErrorKind::Gltf,
+        "materials[0].pbrMetallicRoughness.baseColorTexture",
+        "images[0]: cannot read",
+        "",
+    ),
+    (
+        "texture_uri_parent_dir.gltf",
+        ErrorKind::Gltf,
+        "materials[0].pbrMetallicRoughness.baseColorTexture",
+        "images[0]: URI `../models/bumpy_cube_color.png` leaves the asset's folder",
+        "",
+    ),
+    (
+        "texture_too_wide.gltf",
+        ErrorKind::Gltf,
+        "materials[0].pbrMetallicRoughness.baseColorTexture",
+        "images[0]: the PNG image is 9000×2: each side must be at most 8192",
+        "",
+    ),
+    (
+        "texture_garbage_emissive.gltf",
+        ErrorKind::Gltf,
+        "materials[0].emissiveTexture",
+        "textures[0]: images[0]: the PNG header cannot be read",
+        "",
+    ),
+    (
+        "texture_missing.toml",
+        ErrorKind::Field,
+        "object[0].material.diffuse_texture",
+        "no_such_texture.png`: no such file",
+        "4:19",
+    ),
+    (
+        "texture_not_an_image.toml",
+        ErrorKind::Field,
+        "object[0].material.normal_texture",
+        "README.md`: not a PNG or JPEG image",
+        "5:18",
+    ),
+    (
+        "texture_without_uvs.toml",
+        ErrorKind::Field,
+        "object[0].material.emissive_texture",
+        "valid_triangle.gltf` meshes[0].primitives[0] has no texture coordinates (TEXCOORD_0)",
+        "5:20",
+    ),
 ];
 
 /// Hostile files that are valid: each loads, within the same time and memory bounds.
-const VALID: &[&str] = &["wide_nodes.gltf", "valid_triangle.gltf", "broken_mesh.toml", "image_sources_missing.gltf"];
+const VALID: &[&str] = &[
+    "wide_nodes.gltf",
+    "valid_triangle.gltf",
+    "broken_mesh.toml",
+    "image_sources_missing.gltf",
+    "textured_triangle.gltf",
+];
 
 /// The bound on loading any corpus file, stated in `assets/broken/README.md`: one second, and a
 /// peak of heap memory of 256 KiB, plus 64 bytes per byte of the file, plus 4 KiB per node.
