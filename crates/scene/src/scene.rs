@@ -36,7 +36,8 @@ pub enum CameraSource {
 pub struct LoadReport {
     /// The file loaded.
     pub file: PathBuf,
-    /// Each glTF file loaded, with what its loader left out.
+    /// Each glTF file loaded, with what its loader left out (and, for a scene file, the
+    /// primitives its objects' texture files could not be applied to).
     pub gltf: Vec<(PathBuf, GltfReport)>,
     /// Where the camera came from.
     pub camera: CameraSource,
@@ -254,7 +255,11 @@ impl Scene {
             Limits::check("triangles", "triangles in the scene", triangles, limits.triangles).map_err(over)?;
             Limits::check("lights", "lights in the scene", lights, limits.lights).map_err(over)?;
             let cx = TextureContext { scene: path, object: i, model: &obj.mesh, limits };
-            let textured = object_textures.apply(asset, &obj.textures, &cx)?;
+            let mut notes = Vec::new();
+            let textured = object_textures.apply(asset, &obj.textures, &cx, &mut notes)?;
+            if let Some((_, r)) = scene.report.gltf.iter_mut().find(|(p, _)| *p == obj.mesh) {
+                r.ignored.extend(notes);
+            }
             let opts = SpawnOptions { material: obj.material, shading: obj.shading };
             spawn_asset(
                 &mut scene.world,

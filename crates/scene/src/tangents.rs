@@ -70,10 +70,8 @@ fn split(mesh: &mut Mesh, tangents: &mut Vec<Vec4>, v: usize, t: Vec4) -> u32 {
     let i = mesh.positions.len() as u32;
     mesh.positions.push(mesh.positions[v]);
     mesh.normals.push(mesh.normals[v]);
-    for attr in [&mut mesh.uv0, &mut mesh.uv1] {
-        if let Some(a) = attr {
-            a.push(a[v]);
-        }
+    for a in [&mut mesh.uv0, &mut mesh.uv1].into_iter().flatten() {
+        a.push(a[v]);
     }
     if let Some(c) = &mut mesh.colors {
         c.push(c[v]);

@@ -172,7 +172,7 @@ const CASES: &[(&str, ErrorKind, &str, &str, &str)] = &[
         "texture_without_uvs.toml",
         ErrorKind::Field,
         "object[0].material.emissive_texture",
-        "valid_triangle.gltf` meshes[0].primitives[0] has no texture coordinates (TEXCOORD_0)",
+        "valid_triangle.gltf` has no texture coordinates (TEXCOORD_0)",
         "5:20",
     ),
 ];

@@ -184,9 +184,7 @@ fn mask_defaults_its_cutoff_blend_is_noted_and_unsupported_textures_are_reported
     assert_eq!((prims(&a)[0].textures.alpha_cutoff, prims(&a)[0].textures.base_alpha), (Some(0.5), 0.25));
     let a = edited("khronos/BoxTextured.gltf", |j| {
         j["materials"][0]["alphaMode"] = "BLEND".into();
-        j["materials"][0]["occlusionTexture"] = gltf::json::Value::from(gltf::json::Value::Object(
-            [("index".to_string(), gltf::json::Value::from(0))].into_iter().collect(),
-        ));
+        j["materials"][0]["occlusionTexture"] = gltf::json::deserialize::from_str(r#"{"index":0}"#).unwrap();
     })
     .unwrap();
     assert_eq!(prims(&a)[0].textures.alpha_cutoff, None, "BLEND is drawn opaque");

@@ -1,7 +1,9 @@
 //! `[object.material]`'s texture files, applied to the model an object draws: the files are
 //! decoded once per colour space for the whole scene ([`crate::gltf::images::decode`], within
-//! the limits), and every primitive of the object gets them (set 0, default sampler), with
-//! MikkTSpace tangents where a normal map meets a mesh without tangents.
+//! the limits), and every primitive of the object that has `TEXCOORD_0` gets them (set 0,
+//! default sampler), with MikkTSpace tangents where a normal map meets a mesh without tangents.
+//! Primitives without `TEXCOORD_0` are left without them (noted); a model none of whose
+//! primitives has it is an error.
 
 use material::texture::{ColorSpace, NormalMap, Texture, TextureRef};
 use std::collections::HashMap;
@@ -42,13 +44,14 @@ impl Context<'_> {
 }
 
 impl ObjectTextures {
-    /// `asset` with the texture files applied to every primitive (the asset itself when there
-    /// are none).
+    /// `asset` with the texture files applied to every primitive that can read them (`None`
+    /// when there are none to apply); what was left out goes to `notes`.
     pub(crate) fn apply(
         &mut self,
         asset: &GltfAsset,
         files: &TextureFiles,
         cx: &Context,
+        notes: &mut Vec<String>,
     ) -> Result<Option<GltfAsset>, LoadError> {
         if files.is_empty() {
             return Ok(None);
@@ -62,16 +65,25 @@ impl ObjectTextures {
         let normal = load("normal_texture", &files.normal, ColorSpace::Linear)?;
         let first = [&base, &emissive, &normal].into_iter().flatten().next();
         let mut out = asset.clone();
+        let prims = || asset.nodes.iter().flat_map(|n| &n.primitives);
+        if let Some((key, file, _)) = first
+            && prims().next().is_some()
+            && prims().all(|p| p.mesh.mesh().uv0.is_none())
+        {
+            let reason = format!("`{}` has no texture coordinates (TEXCOORD_0) to read it with", cx.model.display());
+            return Err(cx.error(key, file, ErrorKind::Field, reason));
+        }
         for p in out.nodes.iter_mut().flat_map(|n| n.primitives.iter_mut()) {
-            if let Some((key, file, _)) = first
+            if let Some((key, ..)) = first
                 && p.mesh.mesh().uv0.is_none()
             {
                 let (m, i) = p.index;
-                let reason = format!(
-                    "`{}` meshes[{m}].primitives[{i}] has no texture coordinates (TEXCOORD_0) to read it with",
-                    cx.model.display()
-                );
-                return Err(cx.error(key, file, ErrorKind::Field, reason));
+                let o = cx.object;
+                notes.push(format!("object[{o}]: meshes[{m}].primitives[{i}] has no TEXCOORD_0: {key} not applied"));
+                if files.ambient_set {
+                    p.textures.ambient_from_base = false;
+                }
+                continue;
             }
             let t = &mut p.textures;
             if let Some((.., tex)) = &base {
