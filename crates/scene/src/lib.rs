@@ -3,7 +3,9 @@
 //!
 //! - [`components`]: [`Transform`] (local TRS) with a [`Parent`] hierarchy, [`GlobalTransform`],
 //!   [`MeshHandle`] (a shared `Arc<Mesh>`), [`material::Material`], [`LightSource`] (a light in
-//!   local space), [`material::Camera`], [`Shading`] (per-object shading mode, or `auto`).
+//!   local space), [`material::Camera`], [`Shading`] (per-object shading mode, or `auto`),
+//!   [`material::Textures`] (the textures of a drawable entity; without it, it draws
+//!   untextured).
 //! - Systems, plain functions over a [`hecs::World`]: [`propagate_transforms`], then
 //!   [`gather_frame`], which gathers the lights in world space and the draws inside the view
 //!   frustum into a [`material::Frame`] for any backend, dropping lights whose range reaches no
@@ -65,6 +67,7 @@ pub mod report;
 pub mod scene;
 pub mod scene_file;
 pub mod spawn;
+pub mod tangents;
 
 pub use auto_shading::{DEFAULT_MAX_ERROR, Estimate, MeshStats, ShadingChoice};
 pub use bounds::{Aabb, Frustum};
@@ -76,6 +79,8 @@ pub use error::{ErrorKind, LoadError, Location};
 pub use gather::{FrameSettings, build_frame, build_frame_report, gather_frame, gather_frame_report, light_to_world};
 pub use gltf::{GltfAsset, GltfReport, load_gltf, load_gltf_slice, load_gltf_slice_with, load_gltf_with};
 pub use limits::Limits;
+/// The textures of a drawable entity (a component, beside its [`material::Material`]).
+pub use material::texture::Textures;
 pub use propagate::{HierarchyReport, propagate_transforms};
 pub use report::{AutoChoice, GatherReport, LightCounts, ShadingCounts, Skipped};
 pub use scene::{CameraSource, LoadReport, Scene, default_lights, frame_bounds};
