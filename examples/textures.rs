@@ -25,8 +25,9 @@ fn checker(size: u32, cells: u32, a: [u8; 3], b: [u8; 3]) -> Arc<Texture> {
     Arc::new(Texture::from_rgba8(size, size, px, ColorSpace::Srgb).expect("a valid size"))
 }
 
-/// A tangent-space normal map of round bumps: the normals of the height field
-/// h = 0.5·(sin 2πk·u · sin 2πk·v), encoded as (n + 1)/2.
+/// A tangent-space normal map of round bumps: the normals of a height field whose slopes are
+/// 0.35·cos 2πk·u · sin 2πk·v along u and 0.35·sin 2πk·u · cos 2πk·v along v, encoded as
+/// (n + 1)/2.
 fn bumps(size: u32, k: f32) -> Arc<Texture> {
     let tau = std::f32::consts::TAU;
     let mut px = Vec::with_capacity((4 * size * size) as usize);
@@ -34,8 +35,8 @@ fn bumps(size: u32, k: f32) -> Arc<Texture> {
         for x in 0..size {
             let (u, v) = ((x as f32 + 0.5) / size as f32, (y as f32 + 0.5) / size as f32);
             let (dhdu, dhdv) = (
-                0.5 * tau * k * (tau * k * u).cos() * (tau * k * v).sin() / size as f32 * 8.0,
-                0.5 * tau * k * (tau * k * u).sin() * (tau * k * v).cos() / size as f32 * 8.0,
+                0.35 * (tau * k * u).cos() * (tau * k * v).sin(),
+                0.35 * (tau * k * u).sin() * (tau * k * v).cos(),
             );
             // +x along u, +y up in the image (against v), +z out of the surface.
             let n = Vec3::new(-dhdu, dhdv, 1.0).normalize();
@@ -89,7 +90,7 @@ fn plate_panel(backend: &mut dyn Backend, label: &str, textures: Textures) -> Re
     // Behind the plate: what an alpha mask lets through.
     let behind = common::material(Vec3::new(0.1, 0.02, 0.0), Vec3::new(0.9, 0.3, 0.1), Vec3::ZERO, 1.0);
     common::object(&mut s, shapes::plane(3.0, 1), Vec3::new(0.0, -0.6, 0.0), behind);
-    common::light(&mut s, Light::point(Vec3::new(-1.2, 1.0, 0.6), Vec3::ONE, 1.0));
+    common::light(&mut s, Light::point(Vec3::new(-1.0, 1.8, 0.8), Vec3::ONE, 0.6));
     common::panel(backend, &mut s, label)
 }
 
