@@ -5,7 +5,8 @@
 //! directional light, plus point lights with a finite range (culled per 16×16 block) for the 8-
 //! and 64-light cases. After criterion's measurements, a summary prints ms per frame, ns per
 //! pixel-light (visible pixels × lights), triangles per second, and the lights per pixel the
-//! per-pixel path evaluated after culling, from a median of timed frames.
+//! per-pixel path evaluated after culling, from a median of timed frames. The same frame with a
+//! base colour texture on every draw is timed per mode too (`render-1080p-textured-*`).
 //!
 //! `cargo bench -p raster-cpu --bench render -- --measurement-time 2 --warm-up-time 1`
 
@@ -70,6 +71,27 @@ fn frame(mode: ShadingMode, n_lights: usize) -> Frame {
     }
 }
 
+/// `frame(mode, 8)` with a 256×256 base colour texture (trilinear, repeating four times over
+/// the floor) on every draw: the textured path's cost (the spheres have no coordinates and read
+/// one texel, the floor samples per pixel).
+fn textured(mode: ShadingMode) -> Frame {
+    use material::texture::{ColorSpace, Texture, TextureRef, Textures, UvTransform};
+    let texels: Vec<u8> = (0..256u32 * 256)
+        .flat_map(|i| {
+            let (x, y) = (i % 256, i / 256);
+            [(x ^ y) as u8, (x * 3) as u8, (y * 5) as u8, 255]
+        })
+        .collect();
+    let tex = Arc::new(Texture::from_rgba8(256, 256, texels, ColorSpace::Srgb).unwrap());
+    let transform = UvTransform { scale: glam::Vec2::splat(4.0), ..UvTransform::IDENTITY };
+    let textures = Textures { base: Some(TextureRef { transform, ..TextureRef::new(tex) }), ..Textures::NONE };
+    let mut f = frame(mode, 8);
+    for d in &mut f.draws {
+        d.textures = textures.clone();
+    }
+    f
+}
+
 fn levels() -> Vec<SimdLevel> {
     let best = SimdLevel::best_available();
     [SimdLevel::Scalar, SimdLevel::Avx2, SimdLevel::Avx512].into_iter().filter(|l| l.lanes() <= best.lanes()).collect()
@@ -97,6 +119,12 @@ fn bench(c: &mut Criterion) {
     let f = frame(ShadingMode::Phong, 8);
     let mut image = renderer.render(&f).unwrap();
     g.bench_function("phong/8-lights/render_into", |b| b.iter(|| renderer.render_into(&f, black_box(&mut image))));
+    g.finish();
+    let mut g = c.benchmark_group(format!("render-1080p-textured-{}", level.name()));
+    for mode in MODES {
+        let f = textured(mode);
+        g.bench_function(format!("{}/8-lights", mode.name()), |b| b.iter(|| black_box(renderer.render(&f).unwrap())));
+    }
     g.finish();
     let mut g = c.benchmark_group("render-1080p-simd");
     for level in levels() {

@@ -21,6 +21,15 @@ impl Wrap {
     #[inline]
     pub fn apply(self, i: i64, size: u32) -> u32 {
         let n = size as i64;
+        if (0..n).contains(&i) {
+            return i as u32; // every mode reads a texel inside the level as it is
+        }
+        if size.is_power_of_two() && self != Wrap::ClampToEdge {
+            // `rem_euclid` by a power of two is a mask (two's complement), without a division.
+            let m = i & (2 * n - 1);
+            let mirrored = if m < n { m } else { 2 * n - 1 - m };
+            return if self == Wrap::Repeat { m & (n - 1) } else { mirrored } as u32;
+        }
         let t = match self {
             Wrap::Repeat => i.rem_euclid(n),
             Wrap::ClampToEdge => i.clamp(0, n - 1),
