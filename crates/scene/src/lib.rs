@@ -12,8 +12,9 @@
 //!   visible draw, and resolving `auto` shading ([`auto_shading`]) to the cheapest mode within
 //!   an error bound; [`gather_frame_report`] also reports what it gathered and skipped
 //!   ([`GatherReport`]), at a cost [`gather_frame`] does not pay.
-//! - Loading: [`gltf`] (glTF 2.0, `.gltf` and `.glb`), [`scene_file`] (the scene-file format,
-//!   documented there), [`Scene`] (either, plus the settings of the frame).
+//! - Loading: [`gltf`] (glTF 2.0, `.gltf` and `.glb`, with its textures), [`scene_file`] (the
+//!   scene-file format, documented there, with per-object texture files), [`Scene`] (either,
+//!   plus the settings of the frame); [`tangents`] makes MikkTSpace tangents for normal maps.
 //!
 //! # Example
 //! ```

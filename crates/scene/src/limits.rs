@@ -23,7 +23,8 @@ use crate::error::{ErrorKind, LoadError};
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Limits {
-    /// Bytes of any one file read: a scene file, a glTF or GLB file, or a buffer file beside it.
+    /// Bytes of any one file read: a scene file, a glTF or GLB file, a buffer or image file
+    /// beside it, or a texture file of a scene file.
     pub file_bytes: u64,
     /// Bytes of all the buffers of one glTF asset, as declared (`byteLength`), summed.
     pub buffer_bytes: u64,
@@ -35,9 +36,14 @@ pub struct Limits {
     pub nodes: u64,
     /// Depth of a glTF node hierarchy (a root alone is depth 1).
     pub node_depth: u64,
-    /// The output image's width and height, each (at most [`MAX_IMAGE_SIDE`]).
+    /// The output image's width and height, each (at most [`MAX_IMAGE_SIDE`]); also the width
+    /// and height of each texture image decoded (which are further bounded by
+    /// [`material::texture::MAX_TEXTURE_SIDE`]).
     pub image_side: u32,
-    /// The output image's pixels, width × height (at most [`MAX_IMAGE_PIXELS`]).
+    /// The output image's pixels, width × height (at most [`MAX_IMAGE_PIXELS`]); also the
+    /// pixels of each image of a glTF file (checked from its header before it is decoded) and
+    /// of each texture file of a scene file. A decoded texture holds about 5.3 bytes per pixel
+    /// (RGBA8 and its mip chain: 4 · 4/3).
     pub image_pixels: u64,
 }
 

@@ -86,6 +86,10 @@ fn split(mesh: &mut Mesh, tangents: &mut Vec<Vec4>, v: usize, t: Vec4) -> u32 {
 pub fn generate(mesh: &Mesh, set: u32) -> Result<Mesh, String> {
     mesh.validate().map_err(|e| e.to_string())?;
     let uv = mesh.uv(set).ok_or_else(|| format!("no texture coordinates TEXCOORD_{set} to build tangents from"))?;
+    let finite = mesh.positions.iter().chain(&mesh.normals).all(|v| v.is_finite()) && uv.iter().all(|v| v.is_finite());
+    if !finite {
+        return Err("non-finite positions, normals or texture coordinates: no tangents can be built".into());
+    }
     let mut corners = Corners { mesh, uv, tangents: vec![None; mesh.indices.len()] };
     // The crate's error type has no variant: generation always succeeds on a valid mesh.
     let _ = generate_tangents(&mut corners);
@@ -165,9 +169,12 @@ mod tests {
     }
 
     #[test]
-    fn a_mesh_without_the_set_is_refused() {
+    fn a_mesh_without_the_set_or_with_non_finite_values_is_refused() {
         let m = shapes::uv_sphere(1.0, 8, 4);
         assert!(generate(&m, 0).unwrap_err().contains("TEXCOORD_0"));
         assert!(generate(&shapes::plane(1.0, 1), 1).unwrap_err().contains("TEXCOORD_1"));
+        let mut nan = shapes::plane(1.0, 1);
+        nan.uv0.as_mut().unwrap()[0].x = f32::NAN;
+        assert!(generate(&nan, 0).unwrap_err().contains("non-finite"));
     }
 }
