@@ -13,7 +13,7 @@ use std::sync::Arc;
 use super::parse::{TextureFile, TextureFiles};
 use crate::components::MeshHandle;
 use crate::error::{ErrorKind, LoadError};
-use crate::gltf::{GltfAsset, images};
+use crate::gltf::{AssetPrimitive, GltfAsset, images};
 use crate::limits::Limits;
 
 /// The texture files of a scene and the meshes given tangents for them, shared between objects.
@@ -43,6 +43,24 @@ impl Context<'_> {
     }
 }
 
+/// A loaded texture file: its field, where it is given, and the texture.
+type Loaded = Option<(&'static str, TextureFile, Arc<Texture>)>;
+
+/// The three texture files of an object, loaded.
+struct Files {
+    base: Loaded,
+    emissive: Loaded,
+    normal: Loaded,
+    ambient_set: bool,
+}
+
+impl Files {
+    /// The first file given (for errors about them all).
+    fn first(&self) -> Option<(&'static str, &TextureFile)> {
+        [&self.base, &self.emissive, &self.normal].into_iter().flatten().next().map(|(k, f, _)| (*k, f))
+    }
+}
+
 impl ObjectTextures {
     /// `asset` with the texture files applied to every primitive that can read them (`None`
     /// when there are none to apply); what was left out goes to `notes`.
@@ -56,55 +74,64 @@ impl ObjectTextures {
         if files.is_empty() {
             return Ok(None);
         }
-        let mut load = |key: &str, file: &Option<TextureFile>, space| match file {
-            Some(f) => self.load(key, f, space, cx).map(|t| Some((key.to_string(), f.clone(), t))),
+        let mut load = |key: &'static str, file: &Option<TextureFile>, space| match file {
+            Some(f) => self.load(key, f, space, cx).map(|t| Some((key, f.clone(), t))),
             None => Ok(None),
         };
-        let base = load("diffuse_texture", &files.diffuse, ColorSpace::Srgb)?;
-        let emissive = load("emissive_texture", &files.emissive, ColorSpace::Srgb)?;
-        let normal = load("normal_texture", &files.normal, ColorSpace::Linear)?;
-        let first = [&base, &emissive, &normal].into_iter().flatten().next();
-        let mut out = asset.clone();
-        let prims = || asset.nodes.iter().flat_map(|n| &n.primitives);
-        if let Some((key, file, _)) = first
-            && prims().next().is_some()
-            && prims().all(|p| p.mesh.mesh().uv0.is_none())
+        let loaded = Files {
+            base: load("diffuse_texture", &files.diffuse, ColorSpace::Srgb)?,
+            emissive: load("emissive_texture", &files.emissive, ColorSpace::Srgb)?,
+            normal: load("normal_texture", &files.normal, ColorSpace::Linear)?,
+            ambient_set: files.ambient_set,
+        };
+        let mut prims = asset.nodes.iter().flat_map(|n| &n.primitives).peekable();
+        if let Some((key, file)) = loaded.first()
+            && prims.peek().is_some()
+            && prims.all(|p| p.mesh.mesh().uv0.is_none())
         {
             let reason = format!("`{}` has no texture coordinates (TEXCOORD_0) to read it with", cx.model.display());
             return Err(cx.error(key, file, ErrorKind::Field, reason));
         }
+        let mut out = asset.clone();
         for p in out.nodes.iter_mut().flat_map(|n| n.primitives.iter_mut()) {
-            if let Some((key, ..)) = first
-                && p.mesh.mesh().uv0.is_none()
-            {
-                let (m, i) = p.index;
-                let o = cx.object;
-                notes.push(format!("object[{o}]: meshes[{m}].primitives[{i}] has no TEXCOORD_0: {key} not applied"));
-                if files.ambient_set {
-                    p.textures.ambient_from_base = false;
-                }
-                continue;
-            }
-            let t = &mut p.textures;
-            if let Some((.., tex)) = &base {
-                t.base = Some(TextureRef::new(tex.clone()));
-            }
-            if let Some((.., tex)) = &emissive {
-                t.emissive = Some(TextureRef::new(tex.clone()));
-            }
-            if let Some((.., tex)) = &normal {
-                t.normal = Some(NormalMap { texture: TextureRef::new(tex.clone()), scale: 1.0 });
-            }
-            if files.ambient_set {
-                t.ambient_from_base = false;
-            }
-            if let Some((key, file, _)) = &normal
-                && p.mesh.mesh().tangents.is_none()
-            {
+            self.texture(p, &loaded, cx, notes)?;
+        }
+        Ok(Some(out))
+    }
+
+    /// Gives primitive `p` the files (the ambient choice only, noted, when it has no
+    /// `TEXCOORD_0`), and tangents for a normal map.
+    fn texture(
+        &mut self,
+        p: &mut AssetPrimitive,
+        files: &Files,
+        cx: &Context,
+        notes: &mut Vec<String>,
+    ) -> Result<(), LoadError> {
+        if files.ambient_set {
+            p.textures.ambient_from_base = false;
+        }
+        if let Some((key, _)) = files.first()
+            && p.mesh.mesh().uv0.is_none()
+        {
+            let ((m, i), o) = (p.index, cx.object);
+            notes.push(format!("object[{o}]: meshes[{m}].primitives[{i}] has no TEXCOORD_0: {key} not applied"));
+            return Ok(());
+        }
+        let t = &mut p.textures;
+        if let Some((.., tex)) = &files.base {
+            t.base = Some(TextureRef::new(tex.clone()));
+        }
+        if let Some((.., tex)) = &files.emissive {
+            t.emissive = Some(TextureRef::new(tex.clone()));
+        }
+        if let Some((key, file, tex)) = &files.normal {
+            t.normal = Some(NormalMap { texture: TextureRef::new(tex.clone()), scale: 1.0 });
+            if p.mesh.mesh().tangents.is_none() {
                 p.mesh = self.with_tangents(&p.mesh).map_err(|r| cx.error(key, file, ErrorKind::Field, r))?;
             }
         }
-        Ok(Some(out))
+        Ok(())
     }
 
     fn with_tangents(&mut self, mesh: &MeshHandle) -> Result<MeshHandle, String> {
