@@ -2,6 +2,8 @@
 //! with their images, samplers, texture-coordinate sets, transforms, tangents and alpha modes,
 //! and carried by the ECS into each draw.
 
+mod common;
+
 use glam::{Vec2, Vec3, Vec4};
 use material::shapes;
 use material::texture::{ColorSpace, Filter, Sampler, Textures, UvTransform, Wrap};
@@ -236,4 +238,46 @@ fn textures_become_components_and_reach_the_draws() {
     let e = cube.world.query::<(scene::hecs::Entity, &Textures)>().iter().map(|(e, _)| e).next().unwrap();
     cube.world.remove_one::<Textures>(e).unwrap();
     assert_eq!(cube.frame().draws[0].textures, Textures::NONE);
+}
+
+/// A triangle whose TEXCOORD_0 is `uv` (3 elements, each `stride` bytes apart) of
+/// `componentType` `component`.
+fn triangle_with_uvs(
+    component: u32,
+    normalized: bool,
+    stride: usize,
+    uv: &[u8],
+) -> Result<GltfAsset, scene::LoadError> {
+    let mut bin: Vec<u8> =
+        [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0].iter().flat_map(|f| f.to_le_bytes()).collect();
+    bin.extend_from_slice(&[0, 0, 1, 0, 2, 0, 0, 0]);
+    bin.extend_from_slice(uv);
+    let json = format!(
+        r#"{{"asset":{{"version":"2.0"}},"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+        "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"TEXCOORD_0":2}},"indices":1}}]}}],
+        "accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}},
+          {{"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}},
+          {{"bufferView":2,"componentType":{component},"normalized":{normalized},"count":3,"type":"VEC2"}}],
+        "bufferViews":[{{"buffer":0,"byteLength":36}},{{"buffer":0,"byteOffset":36,"byteLength":6}},
+          {{"buffer":0,"byteOffset":44,"byteLength":{},"byteStride":{stride}}}],
+        "buffers":[{{"byteLength":{},"uri":"data:application/octet-stream;base64,{}"}}]}}"#,
+        uv.len(),
+        bin.len(),
+        common::writer::base64(&bin)
+    );
+    load_gltf_slice(json.as_bytes(), &model("uvs.gltf"))
+}
+
+#[test]
+fn integer_texture_coordinates_are_normalized() {
+    let expected = [Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 0.0)];
+    let u16s: Vec<u8> = [0u16, 65535, 65535, 65535, 0, 0].iter().flat_map(|v| v.to_le_bytes()).collect();
+    let a = triangle_with_uvs(5123, true, 4, &u16s).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(a.nodes[0].primitives[0].mesh.mesh().uv0.as_deref(), Some(&expected[..]));
+    // Unsigned bytes, each element padded to 4 bytes (glTF's vertex alignment).
+    let a = triangle_with_uvs(5121, true, 4, &[0, 255, 0, 0, 255, 255, 0, 0, 0, 0, 0, 0]).unwrap();
+    assert_eq!(a.nodes[0].primitives[0].mesh.mesh().uv0.as_deref(), Some(&expected[..]));
+    let e = triangle_with_uvs(5123, false, 4, &u16s).unwrap_err();
+    assert_eq!(e.place, "meshes[0].primitives[0]");
+    assert!(e.reason.contains("TEXCOORD_0 (accessor 2): integer texture coordinates must be normalized"), "{e}");
 }

@@ -156,6 +156,21 @@ mod tests {
     }
 
     #[test]
+    fn a_jpeg_decodes_to_rgba_with_opaque_alpha() {
+        // 16×8 grey (JPEG has no alpha): two flat halves, dark and light.
+        let px: Vec<u8> = (0..8 * 16).map(|i| if i % 16 < 8 { 40 } else { 200 }).collect();
+        let img = image::GrayImage::from_raw(16, 8, px).unwrap();
+        let mut out = Cursor::new(Vec::new());
+        img.write_to(&mut out, ImageFormat::Jpeg).unwrap();
+        let t = decode(out.get_ref(), Some("image/jpeg"), ColorSpace::Srgb, &Limits::default()).unwrap();
+        assert_eq!((t.width(), t.height(), t.level_count()), (16, 8, 5));
+        let l = &t.levels()[0].rgba8;
+        let (dark, light) = (&l[4 * 17..4 * 17 + 4], &l[4 * 30..4 * 30 + 4]);
+        assert!(dark[0].abs_diff(40) <= 3 && light[0].abs_diff(200) <= 3, "{dark:?} {light:?}");
+        assert_eq!((dark[0], dark[3], light[3]), (dark[1], 255, 255), "grey to RGB, alpha 1");
+    }
+
+    #[test]
     fn limits_mime_types_and_garbage_are_refused_before_decoding() {
         let tight = Limits { image_pixels: 1, ..Limits::default() };
         let (kind, why) = decode(&png(), None, ColorSpace::Srgb, &tight).unwrap_err();
