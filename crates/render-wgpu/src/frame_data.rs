@@ -4,8 +4,12 @@ use crate::GpuError;
 use crate::cull::TILE_STRIDE;
 use crate::layouts::{Layouts, PipelineKey};
 use crate::meshes::{MeshCache, check_storage};
-use crate::raw::{DrawRaw, FrameRaw, LIGHT_RAW_SIZE, LightRaw, OutputMode, ShadingRaw, to_raw};
+use crate::raw::{
+    DrawRaw, FrameRaw, LIGHT_RAW_SIZE, LightRaw, OutputMode, ShadingRaw, TexturesRaw, to_raw, uses_normal_map,
+};
 use crate::targets::align_up;
+use crate::texture_params::TextureParams;
+use crate::textures::{TextureCache, Variant, drawable, variant};
 use lighting_math::Light;
 use material::{EyeSpace, Frame, ShadingMode};
 
@@ -21,6 +25,31 @@ pub(crate) struct DrawCall {
     pub vertex_count: u32,
     /// Flat draws: the workgroups (x, y) of the pass that lights their triangles.
     pub flat_groups: (u32, u32),
+    /// Textured draws: what their pipelines bind beyond the untextured ones.
+    pub textured: Option<TexturedCall>,
+}
+
+/// The bindings of a textured draw call.
+#[derive(Clone, Debug)]
+pub(crate) struct TexturedCall {
+    /// The dynamic offset of the draw's texture uniform.
+    pub params_offset: u32,
+    /// The draw's textures and samplers (group 3).
+    pub material: wgpu::BindGroup,
+}
+
+/// The slots (of [`FLAT_BYTES`]) a flat triangle takes in the flat-colour buffer: its two
+/// colours, or for a textured draw its three terms per face.
+fn flat_slots(textured: bool) -> u64 {
+    if textured { 3 } else { 1 }
+}
+
+/// What [`FrameData::write_draws`] collects before it writes the buffers.
+#[derive(Default)]
+struct DrawBytes {
+    draws: Vec<u8>,
+    textures: Vec<u8>,
+    flat_slots: u64,
 }
 
 /// Bytes per triangle in the flat-colour buffer: front and back colour, a vec4 each.
@@ -42,6 +71,10 @@ pub(crate) struct FrameData {
     draw_stride: u64,
     flat: wgpu::Buffer,
     flat_capacity: u64,
+    /// Counts the replacements of the draw and flat buffers (which the textured group binds).
+    generation: u64,
+    /// The texture uniforms, once a frame has a textured draw.
+    textures: Option<TextureParams>,
     pub frame_group: wgpu::BindGroup,
     pub draw_group: wgpu::BindGroup,
     /// The flat colours, bound for reading (render) and for writing (their compute pass).
@@ -132,6 +165,8 @@ impl FrameData {
             flat_capacity: 1,
             flat_read_group,
             flat_write_group,
+            generation: 0,
+            textures: None,
             frame_group: frame_group(device, layouts, &frame, &lights, &tiles),
             draw_group: draw_group(device, layouts, &draws),
             frame,
@@ -219,40 +254,58 @@ impl FrameData {
         &self.lights
     }
 
-    /// Writes the per-draw uniforms of every drawable draw (valid mesh with triangles), uploads
-    /// their meshes, and returns the draw calls in order.
+    /// Writes the per-draw uniforms (and texture uniforms) of every drawable draw (valid mesh
+    /// with triangles, not cut whole by its alpha mask), uploads their meshes and textures, and
+    /// returns the draw calls in order.
+    #[allow(clippy::too_many_arguments)]
     pub fn write_draws(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         layouts: &Layouts,
         meshes: &mut MeshCache,
+        textures: &mut TextureCache,
         frame: &Frame,
         format: wgpu::TextureFormat,
     ) -> Result<Vec<DrawCall>, GpuError> {
         let space = EyeSpace::of(&frame.camera);
         let view_proj = space.camera(&frame.camera).view_projection(frame.output.aspect());
-        let mut bytes = Vec::new();
+        let mut bytes = DrawBytes::default();
         let mut calls = Vec::new();
-        let mut flat_triangles = 0u64;
         let max_groups = u64::from(device.limits().max_compute_workgroups_per_dimension);
+        let too_many = |what, needed| GpuError::LimitExceeded { what, needed, allowed: u32::MAX.into() };
+        let params_stride = TextureParams::stride(device);
         for draw in &frame.draws {
-            if draw.mesh.validate().is_err() || draw.mesh.indices.is_empty() {
+            let variant = variant(draw);
+            if !drawable(&draw.mesh) || variant == Variant::Cut {
                 continue;
             }
             meshes.ensure(device, &layouts.mesh, &draw.mesh)?;
+            let textured = match variant {
+                Variant::Textured => {
+                    meshes.ensure_textured(device, &layouts.mesh_textured, &draw.mesh, uses_normal_map(draw));
+                    let material = textures.bind_group(device, queue, &layouts.material, draw)?;
+                    let offset = bytes.textures.len() as u64;
+                    bytes.textures.extend_from_slice(bytemuck::bytes_of(&TexturesRaw::new(draw)));
+                    bytes.textures.resize(align_up(bytes.textures.len() as u64, params_stride) as usize, 0);
+                    let params_offset =
+                        u32::try_from(offset).map_err(|_| too_many("texture uniforms (bytes)", offset))?;
+                    Some(TexturedCall { params_offset, material })
+                }
+                _ => None,
+            };
             let Some(buffers) = meshes.get(&draw.mesh) else { continue };
             let key = PipelineKey {
                 mode: draw.shading,
                 cull: frame.cull_back_faces,
                 mirrored: draw.mirrored(),
                 depth_only: false,
+                textured: textured.is_some(),
                 format,
             };
             let model = space.transform(draw.transform);
             for (part, piece) in buffers.parts.iter().enumerate() {
-                let offset = bytes.len() as u64;
-                let too_many = |what, needed| GpuError::LimitExceeded { what, needed, allowed: u32::MAX.into() };
+                let offset = bytes.draws.len() as u64;
                 let mut call = DrawCall {
                     key,
                     mesh: draw.mesh.clone(),
@@ -260,22 +313,36 @@ impl FrameData {
                     offset: u32::try_from(offset).map_err(|_| too_many("draw uniforms (bytes)", offset))?,
                     vertex_count: piece.vertex_count,
                     flat_groups: (0, 0),
+                    textured: textured.clone(),
                 };
                 let mut raw = DrawRaw::new(draw, model, view_proj);
                 raw.triangle_count = call.vertex_count / 3;
                 if draw.shading == ShadingMode::Flat {
                     let triangles = u64::from(raw.triangle_count);
-                    raw.flat_base = u32::try_from(flat_triangles)
-                        .map_err(|_| too_many("flat triangles per frame", flat_triangles + triangles))?;
-                    flat_triangles += triangles;
+                    let slots = triangles * flat_slots(key.textured);
+                    raw.flat_base = u32::try_from(bytes.flat_slots)
+                        .map_err(|_| too_many("flat triangles per frame", bytes.flat_slots + slots))?;
+                    bytes.flat_slots += slots;
                     call.flat_groups = dispatch_size(triangles, max_groups)?;
                 }
-                bytes.extend_from_slice(bytemuck::bytes_of(&raw));
-                bytes.resize(align_up(bytes.len() as u64, self.draw_stride) as usize, 0);
+                bytes.draws.extend_from_slice(bytemuck::bytes_of(&raw));
+                bytes.draws.resize(align_up(bytes.draws.len() as u64, self.draw_stride) as usize, 0);
                 calls.push(call);
             }
         }
-        let needed = (bytes.len() as u64).max(self.draw_stride);
+        self.write_draw_bytes(device, queue, layouts, &bytes)?;
+        Ok(calls)
+    }
+
+    /// Writes the draw and texture uniforms, growing their buffers and the flat colours'.
+    fn write_draw_bytes(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        layouts: &Layouts,
+        bytes: &DrawBytes,
+    ) -> Result<(), GpuError> {
+        let needed = (bytes.draws.len() as u64).max(self.draw_stride);
         let max = device.limits().max_buffer_size;
         if needed > max {
             return Err(GpuError::LimitExceeded { what: "draw uniforms (bytes)", needed, allowed: max });
@@ -286,17 +353,28 @@ impl FrameData {
             self.draws = buffer(device, "kappa draws", size, wgpu::BufferUsages::UNIFORM);
             self.draw_capacity = size / self.draw_stride;
             self.draw_group = draw_group(device, layouts, &self.draws);
+            self.generation += 1;
         }
-        if !bytes.is_empty() {
-            queue.write_buffer(&self.draws, 0, &bytes);
+        if !bytes.draws.is_empty() {
+            queue.write_buffer(&self.draws, 0, &bytes.draws);
         }
-        self.ensure_flat(device, layouts, flat_triangles)?;
-        Ok(calls)
+        self.ensure_flat(device, layouts, bytes.flat_slots)?;
+        if !bytes.textures.is_empty() {
+            let params = self.textures.get_or_insert_with(|| TextureParams::new(device));
+            params.write(device, queue, layouts, &bytes.textures, (&self.draws, &self.flat, self.generation))?;
+        }
+        Ok(())
     }
 
-    /// Grows the flat-colour buffer to hold `triangles` triangles.
-    fn ensure_flat(&mut self, device: &wgpu::Device, layouts: &Layouts, triangles: u64) -> Result<(), GpuError> {
-        let needed = triangles.max(1);
+    /// Group 1 of the textured pipelines (the draw and texture uniforms and the flat terms),
+    /// once a frame with textured draws was written.
+    pub fn textured_group(&self) -> Option<&wgpu::BindGroup> {
+        self.textures.as_ref().and_then(TextureParams::group)
+    }
+
+    /// Grows the flat-colour buffer to hold `slots` slots (a slot per untextured triangle).
+    fn ensure_flat(&mut self, device: &wgpu::Device, layouts: &Layouts, slots: u64) -> Result<(), GpuError> {
+        let needed = slots.max(1);
         check_storage(device, "flat colours (bytes)", needed * FLAT_BYTES)?;
         if needed > self.flat_capacity {
             let limits = device.limits();
@@ -305,6 +383,7 @@ impl FrameData {
             self.flat = buffer(device, "kappa flat colours", capacity * FLAT_BYTES, wgpu::BufferUsages::STORAGE);
             self.flat_capacity = capacity;
             (self.flat_read_group, self.flat_write_group) = flat_groups(device, layouts, &self.flat);
+            self.generation += 1;
         }
         Ok(())
     }

@@ -1,6 +1,6 @@
 //! Bind group layouts and the render pipeline cache.
 
-use crate::raw::{DrawRaw, FrameRaw};
+use crate::raw::{DrawRaw, FrameRaw, TexturesRaw};
 use material::ShadingMode;
 use std::collections::HashMap;
 use std::num::NonZeroU64;
@@ -35,8 +35,19 @@ pub(crate) struct Layouts {
     pub flat_read: wgpu::BindGroupLayout,
     /// Group 3 of the flat-colour compute pipeline: the flat colours, written.
     pub flat_write: wgpu::BindGroupLayout,
-    /// The layout of every render pipeline.
+    /// Group 1 of the textured render pipelines: the per-draw uniform and texture uniform
+    /// (dynamic offsets) and the flat terms, read.
+    pub draw_textured: wgpu::BindGroupLayout,
+    /// Group 2 of the textured render pipelines: a mesh's vertices, indices, texture
+    /// coordinates and tangents.
+    pub mesh_textured: wgpu::BindGroupLayout,
+    /// Group 3 of the textured render pipelines: the base, emissive and normal textures, each
+    /// followed by its sampler.
+    pub material: wgpu::BindGroupLayout,
+    /// The layout of every untextured render pipeline.
     pub pipeline: wgpu::PipelineLayout,
+    /// The layout of every textured render pipeline.
+    pub textured_pipeline: wgpu::PipelineLayout,
     /// The layout of the flat-colour compute pipeline.
     pub flat_pipeline: wgpu::PipelineLayout,
 }
@@ -80,13 +91,75 @@ impl Layouts {
             bind_group_layouts: &[Some(&frame), Some(&draw), Some(&mesh), Some(&flat_read)],
             immediate_size: 0,
         });
+        let (draw_textured, mesh_textured, material) = textured_layouts(device);
+        let textured_pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("kappa render textured"),
+            bind_group_layouts: &[Some(&frame), Some(&draw_textured), Some(&mesh_textured), Some(&material)],
+            immediate_size: 0,
+        });
         let flat_pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("kappa flat colours"),
             bind_group_layouts: &[Some(&frame), Some(&draw), Some(&mesh), Some(&flat_write)],
             immediate_size: 0,
         });
-        Layouts { frame, draw, mesh, flat_read, flat_write, pipeline, flat_pipeline }
+        Layouts {
+            frame,
+            draw,
+            mesh,
+            flat_read,
+            flat_write,
+            draw_textured,
+            mesh_textured,
+            material,
+            pipeline,
+            textured_pipeline,
+            flat_pipeline,
+        }
     }
+}
+
+/// The group 1, 2 and 3 layouts of the textured render pipelines (textured.wgsl).
+fn textured_layouts(device: &wgpu::Device) -> (wgpu::BindGroupLayout, wgpu::BindGroupLayout, wgpu::BindGroupLayout) {
+    let (v, f) = (wgpu::ShaderStages::VERTEX, wgpu::ShaderStages::FRAGMENT);
+    let uniform = wgpu::BufferBindingType::Uniform;
+    let draw = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("kappa draw textured"),
+        entries: &[
+            entry(0, v | f, uniform, true, size_of::<DrawRaw>() as u64),
+            entry(1, v | f, uniform, true, size_of::<TexturesRaw>() as u64),
+            entry(2, v, READ_ONLY, false, 0),
+        ],
+    });
+    let mesh = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("kappa mesh textured"),
+        entries: &[
+            entry(0, v, READ_ONLY, false, 0),
+            entry(1, v, READ_ONLY, false, 0),
+            entry(2, v, READ_ONLY, false, 0),
+            entry(3, v, READ_ONLY, false, 0),
+        ],
+    });
+    let texture = |binding| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: f,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    };
+    let sampler = |binding| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: f,
+        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+        count: None,
+    };
+    let material = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("kappa material textures"),
+        entries: &[texture(2), sampler(3), texture(4), sampler(5), texture(6), sampler(7)],
+    });
+    (draw, mesh, material)
 }
 
 /// What distinguishes one render pipeline from another.
@@ -99,6 +172,9 @@ pub(crate) struct PipelineKey {
     /// Phong draws only: the depth pre-pass pipeline (no colour, depth "less") rather than the
     /// shading pipeline (depth "equal", no depth writes).
     pub depth_only: bool,
+    /// The textured variant (textured.wgsl's entry points and layout); untextured draws use
+    /// the pipelines of render.wgsl alone.
+    pub textured: bool,
     pub format: wgpu::TextureFormat,
 }
 
@@ -106,8 +182,11 @@ pub(crate) struct PipelineKey {
 #[derive(Debug)]
 pub(crate) struct Pipelines {
     module: wgpu::ShaderModule,
+    /// The textured variants' module, compiled when a frame first has a textured draw.
+    textured_module: Option<wgpu::ShaderModule>,
     cache: HashMap<PipelineKey, wgpu::RenderPipeline>,
-    flat: Option<wgpu::ComputePipeline>,
+    /// The compute pipelines lighting flat triangles: untextured, textured.
+    flat: [Option<wgpu::ComputePipeline>; 2],
     built: usize,
 }
 
@@ -117,26 +196,40 @@ pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth3
 impl Pipelines {
     pub fn new(device: &wgpu::Device) -> Pipelines {
         let module = crate::shaders::module(device, "kappa render", crate::shaders::render_source());
-        Pipelines { module, cache: HashMap::new(), flat: None, built: 0 }
+        Pipelines { module, textured_module: None, cache: HashMap::new(), flat: [None, None], built: 0 }
     }
 
-    /// The compute pipeline that lights flat triangles, built on first use.
-    pub fn ensure_flat(&mut self, device: &wgpu::Device, layouts: &Layouts) {
-        if self.flat.is_none() {
-            self.flat = Some(device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some("cs_flat"),
-                layout: Some(&layouts.flat_pipeline),
-                module: &self.module,
-                entry_point: Some("cs_flat"),
-                compilation_options: Default::default(),
-                cache: None,
-            }));
-            self.built += 1;
+    /// The module of the textured or untextured variants.
+    fn module(&mut self, device: &wgpu::Device, textured: bool) -> &wgpu::ShaderModule {
+        if !textured {
+            return &self.module;
         }
+        self.textured_module.get_or_insert_with(|| {
+            crate::shaders::module(device, "kappa render textured", crate::shaders::textured_source())
+        })
     }
 
-    pub fn flat(&self) -> Option<&wgpu::ComputePipeline> {
-        self.flat.as_ref()
+    /// The compute pipeline that lights flat triangles (of textured draws: keeping their terms
+    /// apart), built on first use.
+    pub fn ensure_flat(&mut self, device: &wgpu::Device, layouts: &Layouts, textured: bool) {
+        if self.flat[usize::from(textured)].is_some() {
+            return;
+        }
+        let entry_point = if textured { "cs_flat_tex" } else { "cs_flat" };
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(entry_point),
+            layout: Some(&layouts.flat_pipeline),
+            module: self.module(device, textured),
+            entry_point: Some(entry_point),
+            compilation_options: Default::default(),
+            cache: None,
+        });
+        self.flat[usize::from(textured)] = Some(pipeline);
+        self.built += 1;
+    }
+
+    pub fn flat(&self, textured: bool) -> Option<&wgpu::ComputePipeline> {
+        self.flat[usize::from(textured)].as_ref()
     }
 
     /// How many pipelines were built so far.
@@ -149,7 +242,7 @@ impl Pipelines {
         if self.cache.contains_key(&key) {
             return;
         }
-        let pipeline = build(device, layouts, &self.module, key);
+        let pipeline = build(device, layouts, self.module(device, key.textured), key);
         self.cache.insert(key, pipeline);
         self.built += 1;
     }
@@ -165,19 +258,24 @@ fn build(
     module: &wgpu::ShaderModule,
     key: PipelineKey,
 ) -> wgpu::RenderPipeline {
-    let (vs, fs) = match key.mode {
-        _ if key.depth_only => ("vs_depth", "fs_depth"),
-        ShadingMode::Flat => ("vs_flat", "fs_flat"),
-        ShadingMode::Gouraud => ("vs_gouraud", "fs_gouraud"),
-        ShadingMode::Phong => ("vs_phong", "fs_phong"),
+    let (vs, fs) = match (key.mode, key.textured) {
+        (_, false) if key.depth_only => ("vs_depth", "fs_depth"),
+        (ShadingMode::Flat, false) => ("vs_flat", "fs_flat"),
+        (ShadingMode::Gouraud, false) => ("vs_gouraud", "fs_gouraud"),
+        (ShadingMode::Phong, false) => ("vs_phong", "fs_phong"),
+        (_, true) if key.depth_only => ("vs_depth_tex", "fs_depth_tex"),
+        (ShadingMode::Flat, true) => ("vs_flat_tex", "fs_flat_tex"),
+        (ShadingMode::Gouraud, true) => ("vs_gouraud_tex", "fs_gouraud_tex"),
+        (ShadingMode::Phong, true) => ("vs_phong_tex", "fs_phong_tex"),
     };
+    let layout = if key.textured { &layouts.textured_pipeline } else { &layouts.pipeline };
     // Phong pixels are shaded only where the pre-pass left their own depth.
     let shade_visible_only = key.mode == ShadingMode::Phong && !key.depth_only;
     let (depth_write, compare) =
         if shade_visible_only { (false, wgpu::CompareFunction::Equal) } else { (true, wgpu::CompareFunction::Less) };
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(vs),
-        layout: Some(&layouts.pipeline),
+        layout: Some(layout),
         vertex: wgpu::VertexState {
             module,
             entry_point: Some(vs),

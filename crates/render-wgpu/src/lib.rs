@@ -71,6 +71,8 @@ mod renderer;
 pub mod shaders;
 mod surface;
 mod targets;
+mod texture_params;
+mod textures;
 
 pub use compute::ShadeInput;
 pub use error::GpuError;

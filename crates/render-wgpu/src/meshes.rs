@@ -4,6 +4,10 @@
 //! on lavapipe: about 3.7 M vertices) is split into parts, runs of whole triangles in their
 //! order, each with its own compacted vertices, drawn one after the other: the image is the
 //! same, and a 10-million-triangle mesh renders on any device.
+//!
+//! Textured draws also read texture coordinates (both sets in one `vec4` per vertex, zero for
+//! a set the mesh lacks) and, for normal maps, tangents: each is uploaded when a textured draw
+//! first needs it, never for a mesh that only untextured draws use.
 
 use crate::GpuError;
 use material::Mesh;
@@ -21,6 +25,21 @@ pub(crate) struct MeshPart {
     /// The indices, also bound as the index buffer of indexed (Gouraud and Phong) draws.
     pub indices: wgpu::Buffer,
     pub vertex_count: u32,
+    vertices: wgpu::Buffer,
+    /// The mesh vertices of a part of a split mesh, in its order (`None`: every vertex).
+    subset: Option<Vec<u32>>,
+    /// What textured draws read, once one has drawn the mesh.
+    pub textured: Option<TexturedPart>,
+}
+
+/// The texture coordinates and tangents of a part, and its bind group for textured pipelines.
+#[derive(Debug)]
+pub(crate) struct TexturedPart {
+    pub bind_group: wgpu::BindGroup,
+    /// `None` when the mesh has no texture coordinates (the shaders read zeros).
+    uvs: Option<wgpu::Buffer>,
+    /// `None` until a draw with a normal map needs them, or when the mesh has none.
+    tangents: Option<wgpu::Buffer>,
 }
 
 /// One uploaded mesh: its parts, in triangle order.
@@ -41,6 +60,8 @@ struct Entry {
 #[derive(Debug, Default)]
 pub(crate) struct MeshCache {
     entries: HashMap<usize, Entry>,
+    /// A zeroed 16-byte storage buffer bound where a mesh lacks coordinates or tangents.
+    zeros: Option<wgpu::Buffer>,
 }
 
 fn key(mesh: &Arc<Mesh>) -> usize {
@@ -64,6 +85,56 @@ impl MeshCache {
         let buffers = upload(device, layout, mesh)?;
         self.entries.insert(k, Entry { mesh: Arc::downgrade(mesh), buffers });
         Ok(())
+    }
+
+    /// Uploads what a textured draw of `mesh` (already [`MeshCache::ensure`]d) reads: its
+    /// texture coordinates, and its tangents when `tangents` (a draw that uses its normal map).
+    pub fn ensure_textured(
+        &mut self,
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        mesh: &Arc<Mesh>,
+        tangents: bool,
+    ) {
+        let zeros = self.zeros.get_or_insert_with(|| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("kappa zeros"),
+                contents: &[0; 16],
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+        });
+        let Some(entry) = self.entries.get_mut(&key(mesh)) else { return };
+        for part in &mut entry.buffers.parts {
+            let have_tangents = part.textured.as_ref().is_some_and(|t| t.tangents.is_some());
+            let want_tangents = tangents && mesh.tangents.is_some();
+            if part.textured.is_some() && (have_tangents || !want_tangents) {
+                continue;
+            }
+            let old = part.textured.take();
+            let uvs = match old.as_ref() {
+                Some(t) => t.uvs.clone(),
+                None => upload_uvs(device, mesh, part.subset.as_deref()),
+            };
+            let tangent_buffer = match old.and_then(|t| t.tangents) {
+                Some(b) => Some(b),
+                None if want_tangents => upload_tangents(device, mesh, part.subset.as_deref()),
+                None => None,
+            };
+            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("kappa mesh textured"),
+                layout,
+                entries: &[
+                    wgpu::BindGroupEntry { binding: 0, resource: part.vertices.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 1, resource: part.indices.as_entire_binding() },
+                    wgpu::BindGroupEntry { binding: 2, resource: uvs.as_ref().unwrap_or(zeros).as_entire_binding() },
+                    wgpu::BindGroupEntry {
+                        binding: 3,
+                        resource: tangent_buffer.as_ref().unwrap_or(zeros).as_entire_binding(),
+                    },
+                ],
+            });
+            part.textured = Some(TexturedPart { bind_group, uvs, tangents: tangent_buffer });
+        }
     }
 
     pub fn get(&self, mesh: &Arc<Mesh>) -> Option<&MeshBuffers> {
@@ -102,7 +173,9 @@ fn upload(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, mesh: &Mesh) ->
     let index_bytes = mesh.indices.len() as u64 * 4;
     if vertex_bytes <= limit && index_bytes <= limit {
         let all: Vec<u32> = (0..mesh.positions.len() as u32).collect();
-        return Ok(MeshBuffers { parts: vec![upload_part(device, layout, mesh, &all, &mesh.indices)?] });
+        let mut part = upload_part(device, layout, mesh, &all, &mesh.indices)?;
+        part.subset = None;
+        return Ok(MeshBuffers { parts: vec![part] });
     }
     let max_vertices = (limit / (FLOATS_PER_VERTEX as u64 * 4)).max(3) as usize;
     let max_indices = ((limit / 4) as usize / 3 * 3).max(3);
@@ -187,7 +260,58 @@ fn upload_part(
             wgpu::BindGroupEntry { binding: 1, resource: index_buffer.as_entire_binding() },
         ],
     });
-    Ok(MeshPart { bind_group, indices: index_buffer, vertex_count })
+    Ok(MeshPart {
+        bind_group,
+        indices: index_buffer,
+        vertex_count,
+        vertices: vertex_buffer,
+        subset: Some(vertices.to_vec()),
+        textured: None,
+    })
+}
+
+/// The mesh vertices a part holds, in its order.
+fn part_vertices(mesh: &Mesh, subset: Option<&[u32]>) -> Vec<usize> {
+    match subset {
+        Some(s) => s.iter().map(|&v| v as usize).collect(),
+        None => (0..mesh.positions.len()).collect(),
+    }
+}
+
+/// A storage buffer of one `vec4` per vertex of the part.
+fn vec4_buffer(device: &wgpu::Device, label: &str, data: &[[f32; 4]]) -> wgpu::Buffer {
+    device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: bytemuck::cast_slice(data),
+        usage: wgpu::BufferUsages::STORAGE,
+    })
+}
+
+/// Both texture-coordinate sets (uv0 in xy, uv1 in zw, zero for a set the mesh lacks), or
+/// `None` when it has neither. A `vec4` is smaller than a vertex, so the part fits the limits.
+fn upload_uvs(device: &wgpu::Device, mesh: &Mesh, subset: Option<&[u32]>) -> Option<wgpu::Buffer> {
+    if mesh.uv0.is_none() && mesh.uv1.is_none() {
+        return None;
+    }
+    let at = |set: u32, i: usize| mesh.uv(set).and_then(|u| u.get(i)).copied().unwrap_or(glam::Vec2::ZERO);
+    let data: Vec<[f32; 4]> = part_vertices(mesh, subset)
+        .into_iter()
+        .map(|i| {
+            let (a, b) = (at(0, i), at(1, i));
+            [a.x, a.y, b.x, b.y]
+        })
+        .collect();
+    Some(vec4_buffer(device, "kappa texture coordinates", &data))
+}
+
+/// The tangents (xyz, handedness w), or `None` when the mesh has none.
+fn upload_tangents(device: &wgpu::Device, mesh: &Mesh, subset: Option<&[u32]>) -> Option<wgpu::Buffer> {
+    let tangents = mesh.tangents.as_ref()?;
+    let data: Vec<[f32; 4]> = part_vertices(mesh, subset)
+        .into_iter()
+        .map(|i| tangents.get(i).copied().unwrap_or(glam::Vec4::ZERO).to_array())
+        .collect();
+    Some(vec4_buffer(device, "kappa tangents", &data))
 }
 
 #[cfg(test)]

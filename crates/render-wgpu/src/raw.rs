@@ -6,7 +6,8 @@ use lighting_math::{
     Eye, Light, LightingOptions, PreparedAttenuation, PreparedCone, PreparedGeometry, Specular, Surface, TermSet,
     Viewer,
 };
-use material::Draw;
+use material::texture::TextureRef;
+use material::{Draw, ShadingMode};
 
 /// One light as the shaders read it from the light storage buffer (`LightRaw` in lighting.wgsl).
 ///
@@ -235,6 +236,102 @@ impl DrawRaw {
     }
 }
 
+/// One texture's coordinate map in [`TexturesRaw`] (`UvMap` in textured.wgsl): the set it
+/// reads and its `KHR_texture_transform` as a 2×3 affine map, `u' = u_row · (u, v, 1)` and
+/// `v' = v_row · (u, v, 1)` (the first two rows of
+/// [`material::texture::UvTransform::matrix`]).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct UvRaw {
+    /// The first row of the transform.
+    pub u_row: [f32; 3],
+    /// The texture-coordinate set: 0 or 1.
+    pub set: u32,
+    /// The second row of the transform.
+    pub v_row: [f32; 3],
+    /// Padding.
+    pub pad: f32,
+}
+
+impl UvRaw {
+    /// The map of `texture` (the identity map of set 0 when absent).
+    pub fn new(texture: Option<&TextureRef>) -> UvRaw {
+        let Some(t) = texture else { return UvRaw::new_identity() };
+        let m = t.transform.matrix();
+        UvRaw {
+            u_row: [m.x_axis.x, m.y_axis.x, m.z_axis.x],
+            set: u32::from(t.texcoord == 1),
+            v_row: [m.x_axis.y, m.y_axis.y, m.z_axis.y],
+            pad: 0.0,
+        }
+    }
+
+    fn new_identity() -> UvRaw {
+        UvRaw { u_row: [1.0, 0.0, 0.0], set: 0, v_row: [0.0, 1.0, 0.0], pad: 0.0 }
+    }
+}
+
+/// [`TexturesRaw::flags`]: a base colour texture is bound.
+pub const TEX_BASE: u32 = 1;
+/// [`TexturesRaw::flags`]: an emissive texture is bound.
+pub const TEX_EMISSIVE: u32 = 2;
+/// [`TexturesRaw::flags`]: the normal map is used (a Phong draw of a mesh with tangents).
+pub const TEX_NORMAL: u32 = 4;
+/// [`TexturesRaw::flags`]: alpha mask, pixels with `base_alpha · base alpha < alpha_cutoff` cut.
+pub const TEX_MASK: u32 = 8;
+/// [`TexturesRaw::flags`]: m_a follows the base texture.
+pub const TEX_AMBIENT_FROM_BASE: u32 = 16;
+
+/// The per-draw texture uniform of textured draws (`TexturesU` in textured.wgsl), beside
+/// [`DrawRaw`]; untextured draws have none.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct TexturesRaw {
+    /// The base colour texture's coordinates.
+    pub base: UvRaw,
+    /// The emissive texture's coordinates.
+    pub emissive: UvRaw,
+    /// The normal map's coordinates.
+    pub normal: UvRaw,
+    /// [`TEX_BASE`] | [`TEX_EMISSIVE`] | [`TEX_NORMAL`] | [`TEX_MASK`] |
+    /// [`TEX_AMBIENT_FROM_BASE`].
+    pub flags: u32,
+    /// The base colour factor's alpha.
+    pub base_alpha: f32,
+    /// The alpha cutoff (with [`TEX_MASK`]).
+    pub alpha_cutoff: f32,
+    /// The normal map's scale of x and y.
+    pub normal_scale: f32,
+}
+
+impl TexturesRaw {
+    /// The uniform of `draw`'s textures: the normal map is used only by Phong draws of meshes
+    /// with tangents (see [`material::Textures`]).
+    pub fn new(draw: &Draw) -> TexturesRaw {
+        let t = &draw.textures;
+        let normal = t.normal.as_ref().filter(|_| uses_normal_map(draw));
+        let flag = |on: bool, bit: u32| if on { bit } else { 0 };
+        TexturesRaw {
+            base: UvRaw::new(t.base.as_ref()),
+            emissive: UvRaw::new(t.emissive.as_ref()),
+            normal: UvRaw::new(normal.map(|n| &n.texture)),
+            flags: flag(t.base.is_some(), TEX_BASE)
+                | flag(t.emissive.is_some(), TEX_EMISSIVE)
+                | flag(normal.is_some(), TEX_NORMAL)
+                | flag(t.alpha_cutoff.is_some(), TEX_MASK)
+                | flag(t.ambient_from_base, TEX_AMBIENT_FROM_BASE),
+            base_alpha: t.base_alpha,
+            alpha_cutoff: t.alpha_cutoff.unwrap_or(0.0),
+            normal_scale: normal.map_or(1.0, |n| n.scale),
+        }
+    }
+}
+
+/// Whether `draw` shades with its normal map: per-pixel (Phong) shading of a mesh with tangents.
+pub fn uses_normal_map(draw: &Draw) -> bool {
+    draw.textures.normal.is_some() && draw.shading == ShadingMode::Phong && draw.mesh.tangents.is_some()
+}
+
 /// One point of the compute pass (`PointRaw` in shade.wgsl).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -304,6 +401,8 @@ mod tests {
         assert_eq!(std::mem::size_of::<DrawRaw>(), 240);
         assert_eq!(std::mem::size_of::<PointRaw>(), 96);
         assert_eq!(std::mem::size_of::<TermsRaw>(), 64);
+        assert_eq!(std::mem::size_of::<UvRaw>(), 32);
+        assert_eq!(std::mem::size_of::<TexturesRaw>(), 112);
     }
 
     #[test]

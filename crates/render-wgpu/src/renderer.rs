@@ -9,6 +9,7 @@ use crate::layouts::{Layouts, PipelineKey, Pipelines};
 use crate::meshes::MeshCache;
 use crate::raw::OutputMode;
 use crate::targets::{Depth, LINEAR_FORMAT, Offscreen, RGBA8_FORMAT, RGBA8_SRGB_FORMAT, ReadBack};
+use crate::textures::TextureCache;
 use glam::Vec3;
 use material::frame::linear_to_srgb;
 use material::{Encoding, Frame, Rendered, ShadingMode};
@@ -21,6 +22,7 @@ pub struct Renderer {
     pub(crate) layouts: Layouts,
     pipelines: Pipelines,
     meshes: MeshCache,
+    textures: TextureCache,
     pub(crate) data: FrameData,
     offscreen: Option<Offscreen>,
     view_depth: Option<Depth>,
@@ -73,6 +75,7 @@ impl Renderer {
             layouts,
             pipelines,
             meshes: MeshCache::default(),
+            textures: TextureCache::default(),
             data,
             offscreen: None,
             view_depth: None,
@@ -127,6 +130,16 @@ impl Renderer {
         self.meshes.len()
     }
 
+    /// How many textures are uploaded (each once, with all its mip levels, while it lives).
+    pub fn textures_cached(&self) -> usize {
+        self.textures.len()
+    }
+
+    /// How many samplers exist (one per distinct `material::texture::Sampler`).
+    pub fn samplers_cached(&self) -> usize {
+        self.textures.samplers()
+    }
+
     /// Renders `frame` headless and reads back the linear colour and the depth; the 8-bit image
     /// is encoded on the CPU with `material::Encoding`, as raster-cpu does.
     pub fn render(&mut self, frame: &Frame) -> Result<Rendered, GpuError> {
@@ -164,7 +177,7 @@ impl Renderer {
         target.copy(&mut encoder, what);
         self.gpu.queue.submit([encoder.finish()]);
         self.last_read_back = target.read_into(&self.gpu, what, out)?;
-        self.meshes.prune();
+        self.prune();
         (out.width, out.height) = (width, height);
         if what.format == LINEAR_FORMAT {
             out.rgba8.resize(out.linear.len() * 4, 0);
@@ -204,8 +217,14 @@ impl Renderer {
         let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
         self.encode(&mut encoder, &prepared, view, &depth.view, clear_color(frame.output.background, mode));
         self.gpu.queue.submit([encoder.finish()]);
-        self.meshes.prune();
+        self.prune();
         self.gpu.take_errors()
+    }
+
+    /// Drops the device copies of meshes and textures that no longer exist.
+    fn prune(&mut self) {
+        self.meshes.prune();
+        self.textures.prune();
     }
 
     fn check_frame(&self, frame: &Frame) -> Result<(), GpuError> {
@@ -234,12 +253,13 @@ impl Renderer {
             let tiles = self.data.ensure_tiles(device, &self.layouts, plan.tile_count());
             self.cull_pass.get_or_insert_with(|| CullPass::new(device)).write(device, queue, plan, tiles)?;
         }
-        let calls = self.data.write_draws(device, queue, &self.layouts, &mut self.meshes, frame, format)?;
+        let calls =
+            self.data.write_draws(device, queue, &self.layouts, &mut self.meshes, &mut self.textures, frame, format)?;
         for call in &calls {
             self.pipelines.ensure(device, &self.layouts, call.key);
             match call.key.mode {
                 ShadingMode::Phong => self.pipelines.ensure(device, &self.layouts, depth_key(call.key)),
-                ShadingMode::Flat => self.pipelines.ensure_flat(device, &self.layouts),
+                ShadingMode::Flat => self.pipelines.ensure_flat(device, &self.layouts, call.key.textured),
                 ShadingMode::Gouraud => {}
             }
         }
@@ -280,42 +300,69 @@ impl Renderer {
         // Depth of the Phong draws first, so that their pixels are shaded once. It pays on
         // lavapipe even for one convex mesh and one light (phong-sphere-3k-1pt: 85 ms a frame
         // with it, 123 ms without; phong-bunny-70k-8pt: 850 against 990 ms).
+        let mut plain_group_3 = true;
         for call in calls.iter().filter(|c| c.key.mode == ShadingMode::Phong) {
-            self.draw_call(&mut pass, call, depth_key(call.key));
+            self.draw_call(&mut pass, call, depth_key(call.key), &mut plain_group_3);
         }
         for call in calls {
-            self.draw_call(&mut pass, call, call.key);
+            self.draw_call(&mut pass, call, call.key, &mut plain_group_3);
         }
     }
 
     /// The compute pass that lights every flat triangle once, before the render pass.
+    /// Textured flat triangles keep their terms apart (`cs_flat_tex`); both pipelines share a
+    /// layout.
     fn light_flat_triangles(&self, encoder: &mut wgpu::CommandEncoder, calls: &[DrawCall]) {
-        let Some(pipeline) = self.pipelines.flat() else { return };
         let mut flat = calls.iter().filter(|c| c.key.mode == ShadingMode::Flat).peekable();
         if flat.peek().is_none() {
             return;
         }
         let mut pass = encoder
             .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("kappa flat"), timestamp_writes: None });
-        pass.set_pipeline(pipeline);
         pass.set_bind_group(0, &self.data.frame_group, &[]);
         pass.set_bind_group(3, &self.data.flat_write_group, &[]);
+        let mut bound = None;
         for call in flat {
             let Some(mesh) = self.meshes.get(&call.mesh).and_then(|m| m.parts.get(call.part)) else { continue };
+            let Some(pipeline) = self.pipelines.flat(call.key.textured) else { continue };
+            if bound != Some(call.key.textured) {
+                pass.set_pipeline(pipeline);
+                bound = Some(call.key.textured);
+            }
             pass.set_bind_group(1, &self.data.draw_group, &[call.offset]);
             pass.set_bind_group(2, &mesh.bind_group, &[]);
             pass.dispatch_workgroups(call.flat_groups.0, call.flat_groups.1, 1);
         }
     }
 
-    fn draw_call(&self, pass: &mut wgpu::RenderPass<'_>, call: &DrawCall, key: PipelineKey) {
+    /// Draws one call with the pipeline of `key`. `plain_group_3` tracks whether group 3 holds
+    /// the untextured pipelines' flat colours (textured calls bind their textures there).
+    fn draw_call(&self, pass: &mut wgpu::RenderPass<'_>, call: &DrawCall, key: PipelineKey, plain_group_3: &mut bool) {
         let mesh = self.meshes.get(&call.mesh).and_then(|m| m.parts.get(call.part));
         let (Some(pipeline), Some(mesh)) = (self.pipelines.get(&key), mesh) else {
             return;
         };
-        pass.set_pipeline(pipeline);
-        pass.set_bind_group(1, &self.data.draw_group, &[call.offset]);
-        pass.set_bind_group(2, &mesh.bind_group, &[]);
+        match &call.textured {
+            Some(t) => {
+                let (Some(draws), Some(textured_mesh)) = (self.data.textured_group(), mesh.textured.as_ref()) else {
+                    return;
+                };
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(1, draws, &[call.offset, t.params_offset]);
+                pass.set_bind_group(2, &textured_mesh.bind_group, &[]);
+                pass.set_bind_group(3, &t.material, &[]);
+                *plain_group_3 = false;
+            }
+            None => {
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(1, &self.data.draw_group, &[call.offset]);
+                pass.set_bind_group(2, &mesh.bind_group, &[]);
+                if !*plain_group_3 {
+                    pass.set_bind_group(3, &self.data.flat_read_group, &[]);
+                    *plain_group_3 = true;
+                }
+            }
+        }
         if key.mode == ShadingMode::Flat {
             pass.draw(0..call.vertex_count, 0..1);
         } else {

@@ -4,6 +4,8 @@
 pub const LIGHTING_WGSL: &str = include_str!("../shaders/lighting.wgsl");
 /// The render pipelines' entry points (flat, Gouraud and Phong), without the lighting function.
 pub const RENDER_WGSL: &str = include_str!("../shaders/render.wgsl");
+/// The textured draws' entry points, without the lighting function and render.wgsl.
+pub const TEXTURED_WGSL: &str = include_str!("../shaders/textured.wgsl");
 /// The compute entry point that shades arbitrary points, without the lighting function.
 pub const SHADE_WGSL: &str = include_str!("../shaders/shade.wgsl");
 
@@ -15,6 +17,12 @@ pub fn render_source() -> String {
     format!("{LIGHTING_WGSL}\n{RENDER_WGSL}")
 }
 
+/// The textured draws' shader: lighting.wgsl, render.wgsl and textured.wgsl (a module of its
+/// own, so that the untextured pipelines are built from [`render_source`] alone).
+pub fn textured_source() -> String {
+    format!("{LIGHTING_WGSL}\n{RENDER_WGSL}\n{TEXTURED_WGSL}")
+}
+
 /// The full compute shader: lighting.wgsl followed by shade.wgsl.
 pub fn shade_source() -> String {
     format!("{LIGHTING_WGSL}\n{SHADE_WGSL}")
@@ -24,6 +32,7 @@ pub fn shade_source() -> String {
 pub fn modules() -> Vec<(&'static str, Vec<&'static str>, String)> {
     vec![
         ("render", vec!["lighting.wgsl", "render.wgsl"], render_source()),
+        ("textured", vec!["lighting.wgsl", "render.wgsl", "textured.wgsl"], textured_source()),
         ("shade", vec!["lighting.wgsl", "shade.wgsl"], shade_source()),
         ("cull", vec!["cull.wgsl"], CULL_WGSL.to_string()),
     ]

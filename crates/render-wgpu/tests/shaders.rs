@@ -49,6 +49,17 @@ fn every_module_validates_with_naga() {
         let entry_points: Vec<&str> = module.entry_points.iter().map(|e| e.name.as_str()).collect();
         let expected: &[&str] = match name {
             "render" => &["vs_flat", "fs_flat", "vs_gouraud", "fs_gouraud", "vs_phong", "fs_phong"],
+            "textured" => &[
+                "cs_flat_tex",
+                "vs_flat_tex",
+                "fs_flat_tex",
+                "vs_gouraud_tex",
+                "fs_gouraud_tex",
+                "vs_phong_tex",
+                "fs_phong_tex",
+                "vs_depth_tex",
+                "fs_depth_tex",
+            ],
             "cull" => &["cs_cull"],
             _ => &["cs_shade"],
         };

@@ -3,6 +3,7 @@
 #![allow(dead_code)]
 
 pub mod meshes;
+pub mod textured;
 
 use render_wgpu::{GpuError, Renderer};
 use std::io::Write;
