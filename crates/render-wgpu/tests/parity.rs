@@ -5,8 +5,10 @@
 mod common;
 
 use common::meshes::{colored, cube, plane, sphere};
+use glam::Vec2;
 use glam::{Mat4, Quat, Vec3};
 use lighting_math::{Attenuation, Cone, Light, LightingOptions, Specular, TermSet, Viewer};
+use material::texture::{ColorSpace, Filter, NormalMap, Sampler, Texture, TextureRef, Textures, UvTransform};
 use material::{Camera, Draw, Encoding, Frame, Material, Mesh, Output, Rendered, ShadingMode};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -84,7 +86,8 @@ fn eye() -> Vec3 {
     Vec3::new(0.8, 2.0, 5.5)
 }
 
-/// Every light kind, attenuation and cone form, shading mode and option, in at least 12 frames.
+/// Every light kind, attenuation and cone form, shading mode and option, in at least 12 frames;
+/// then textured scenes.
 fn scenes() -> Vec<(&'static str, Frame)> {
     let m = meshes();
     let point = Light::point(Vec3::new(2.0, 3.0, 2.5), Vec3::new(1.0, 0.95, 0.9), 1.2);
@@ -217,7 +220,188 @@ fn scenes() -> Vec<(&'static str, Frame)> {
     f.camera.target = Vec3::new(0.0, -0.3, 0.0);
     f.camera.near = 0.5;
     v.push(("near plane clipping", f));
+    v.extend(textured_scenes(&m));
     v
+}
+
+/// A `side × side` sRGB texture of smooth stripes and waves (periods of half the side and
+/// more, so that mip levels differ little where a backend's λ and the other's do).
+fn waves(side: u32, phase: f32) -> Arc<Texture> {
+    let tau = std::f32::consts::TAU;
+    let mut rgba8 = Vec::with_capacity((4 * side * side) as usize);
+    for y in 0..side {
+        for x in 0..side {
+            let (u, v) = (x as f32 / side as f32, y as f32 / side as f32);
+            let c = |f: f32| (255.0 * (0.55 + 0.35 * f)) as u8;
+            rgba8.extend([
+                c((tau * (2.0 * u + phase)).sin()),
+                c((tau * (u + 2.0 * v - phase)).cos()),
+                c((tau * (v + 0.5 * phase)).sin() * (tau * u).cos()),
+                255,
+            ]);
+        }
+    }
+    Arc::new(Texture::from_rgba8(side, side, rgba8, ColorSpace::Srgb).expect("texture"))
+}
+
+/// A `side × side` sRGB checkerboard of single texels, bright and dark, over a slow colour wave
+/// (one period across the texture, small amplitude): its mip levels from 1 on are the wave
+/// alone, smooth.
+fn fine_checker(side: u32) -> Arc<Texture> {
+    let tau = std::f32::consts::TAU;
+    let mut rgba8 = Vec::with_capacity((4 * side * side) as usize);
+    for y in 0..side {
+        for x in 0..side {
+            let (u, v) = (x as f32 / side as f32, y as f32 / side as f32);
+            let k = if (x + y) % 2 == 0 { 1.0 } else { 0.3 };
+            let c = |f: f32| (255.0 * k * (0.7 + 0.15 * f)) as u8;
+            rgba8.extend([c((tau * u).sin()), c((tau * v).cos()), c((tau * (u + v)).sin()), 255]);
+        }
+    }
+    Arc::new(Texture::from_rgba8(side, side, rgba8, ColorSpace::Srgb).expect("texture"))
+}
+
+/// A linear normal map of round bumps (heights h = sin·sin, normal (−∂h/∂u, −∂h/∂v, 1)).
+fn bumps(side: u32, strength: f32) -> Arc<Texture> {
+    let tau = std::f32::consts::TAU;
+    let mut rgba8 = Vec::with_capacity((4 * side * side) as usize);
+    for y in 0..side {
+        for x in 0..side {
+            let (u, v) = (tau * 2.0 * x as f32 / side as f32, tau * 2.0 * y as f32 / side as f32);
+            let n = Vec3::new(-strength * u.cos() * v.sin(), -strength * u.sin() * v.cos(), 1.0).normalize();
+            let e = |c: f32| (255.0 * (0.5 + 0.5 * c)).round() as u8;
+            rgba8.extend([e(n.x), e(n.y), e(n.z), 255]);
+        }
+    }
+    Arc::new(Texture::from_rgba8(side, side, rgba8, ColorSpace::Linear).expect("texture"))
+}
+
+/// Blocks of 8×8 texels, every other one cut (alpha 0), nearest-filtered.
+fn holes(side: u32) -> Arc<Texture> {
+    let mut rgba8 = Vec::with_capacity((4 * side * side) as usize);
+    for y in 0..side {
+        for x in 0..side {
+            let open = (x / 8 + y / 8) % 2 == 0;
+            rgba8.extend([230, 200, 150, if open { 0 } else { 255 }]);
+        }
+    }
+    Arc::new(Texture::from_rgba8(side, side, rgba8, ColorSpace::Srgb).expect("texture"))
+}
+
+/// `mesh` with texture coordinates projected from the XY plane (u = x/2 + ½, v = ½ − y/2), set
+/// 1 the same turned by 90° (for a sphere: no seam to wrap).
+fn planar_uv(mut mesh: Mesh) -> Mesh {
+    let uv: Vec<Vec2> = mesh.positions.iter().map(|p| Vec2::new(0.5 * p.x + 0.5, 0.5 - 0.5 * p.y)).collect();
+    mesh.uv1 = Some(uv.iter().map(|t| Vec2::new(t.y, 1.0 - t.x)).collect());
+    mesh.uv0 = Some(uv);
+    mesh
+}
+
+fn with_textures(mut d: Draw, textures: Textures) -> Draw {
+    d.textures = textures;
+    d
+}
+
+/// Textured scenes: the three shading modes with base textures (sRGB, trilinear, repeated and
+/// transformed), a normal map, an alpha mask, mipmapped minification of a tiled floor, both
+/// texture-coordinate sets with an emissive texture and vertex colours.
+fn textured_scenes(m: &Meshes) -> Vec<(&'static str, Frame)> {
+    let point = Light::point(Vec3::new(2.0, 3.0, 2.5), Vec3::new(1.0, 0.95, 0.9), 1.2);
+    let sky = Light::ambient(Vec3::new(0.3, 0.35, 0.5), 0.4);
+    let (wood, tiles) = (waves(64, 0.0), waves(128, 0.3));
+    let tiled = |t: &Arc<Texture>, k: f32| TextureRef {
+        transform: UvTransform { scale: Vec2::splat(k), ..UvTransform::IDENTITY },
+        ..TextureRef::new(t.clone())
+    };
+    let base = |r: TextureRef| Textures { base: Some(r), ..Textures::NONE };
+    let planar_sphere = Arc::new(planar_uv(sphere(1.0, 32, 16)));
+    let textured_scene = |mode: ShadingMode| {
+        let mut d = scene_of(m, mode);
+        d[0] = draw(&planar_sphere, d[0].transform, shiny(), mode);
+        d[0].textures = base(TextureRef::new(wood.clone()));
+        d[1].textures = base(tiled(&wood, 2.0));
+        d[2].textures = Textures { ambient_from_base: false, ..base(tiled(&tiles, 3.0)) };
+        d
+    };
+    let mut v = Vec::new();
+    v.push(("textured flat", base_frame(vec![point, sky], textured_scene(ShadingMode::Flat))));
+    v.push(("textured gouraud", base_frame(vec![point, sky], textured_scene(ShadingMode::Gouraud))));
+    v.push(("textured phong", base_frame(vec![point, sky], textured_scene(ShadingMode::Phong))));
+
+    // A normal map on the floor and the cube, lit at a grazing angle (magnified or barely
+    // minified: mip levels of a normal map average its normals, so where the two backends'
+    // λ differ a little, so would the shading).
+    let grazing = Light::point(Vec3::new(-3.0, 0.8, 1.0), Vec3::ONE, 1.5);
+    let map = NormalMap { texture: TextureRef::new(bumps(64, 0.8)), scale: 1.0 };
+    let mut d = scene_of(m, ShadingMode::Phong);
+    for i in [1, 2] {
+        d[i].textures = Textures { normal: Some(map.clone()), ..base(tiled(&wood, 2.0)) };
+    }
+    v.push(("normal-mapped phong", base_frame(vec![grazing, sky], d)));
+
+    // An alpha mask (nearest, level 0 only: the cut does not depend on λ): a cube with holes
+    // before the sphere, the floor with holes over nothing.
+    let mask = Textures {
+        alpha_cutoff: Some(0.5),
+        ..base(TextureRef { sampler: nearest_sampler(), ..TextureRef::new(holes(64)) })
+    };
+    let mut d = scene_of(m, ShadingMode::Phong);
+    let cage =
+        Mat4::from_scale_rotation_translation(Vec3::splat(2.0), Quat::from_rotation_y(0.4), Vec3::new(-0.4, 0.7, 1.0));
+    d[1] = with_textures(draw(&m.cube, cage, matte(Vec3::ONE), ShadingMode::Phong), mask.clone());
+    d[2] = with_textures(d[2].clone(), mask);
+    d[2].shading = ShadingMode::Gouraud;
+    v.push(("alpha mask", base_frame(vec![point, sky], d)));
+
+    // Mipmapped minification: a floor tiled 16 times, minified everywhere (λ > 1), so that
+    // level 0, a checkerboard of single texels, never shows: without mipmaps it would alias.
+    let floor = draw(&m.floor, Mat4::from_scale(Vec3::new(4.0, 1.0, 6.0)), matte(Vec3::ONE), ShadingMode::Phong);
+    let mut f = base_frame(vec![point, sky], vec![with_textures(floor, base(tiled(&fine_checker(256), 16.0)))]);
+    (f.camera.eye, f.camera.target) = (Vec3::new(0.0, 1.2, 4.0), Vec3::new(0.0, -0.2, -2.0));
+    v.push(("mipmapped minification (phong)", f.clone()));
+    f.draws[0].shading = ShadingMode::Gouraud;
+    v.push(("mipmapped minification (gouraud)", f));
+
+    // Both sets: the base texture from set 1, an emissive texture from set 0 transformed, on
+    // vertex-coloured spheres.
+    let coloured = Arc::new(planar_uv(colored(sphere(1.0, 24, 12))));
+    let glow = TextureRef {
+        transform: UvTransform { offset: Vec2::new(0.1, 0.2), rotation: 0.5, scale: Vec2::new(1.5, 0.75) },
+        ..TextureRef::new(waves(32, 0.6))
+    };
+    let two_sets = Textures {
+        base: Some(TextureRef { texcoord: 1, ..TextureRef::new(wood.clone()) }),
+        emissive: Some(glow),
+        ..Textures::NONE
+    };
+    let lit = matte(Vec3::ONE).with_emissive(Vec3::new(0.3, 0.2, 0.1)).expect("emissive");
+    let d = [(ShadingMode::Phong, -1.2), (ShadingMode::Gouraud, 0.0), (ShadingMode::Flat, 1.2)]
+        .map(|(mode, x)| {
+            with_textures(
+                draw(
+                    &coloured,
+                    Mat4::from_scale_rotation_translation(
+                        Vec3::splat(0.55),
+                        Quat::from_rotation_y(x),
+                        Vec3::new(x, 0.5, 0.0),
+                    ),
+                    lit.clone(),
+                    mode,
+                ),
+                two_sets.clone(),
+            )
+        })
+        .to_vec();
+    v.push(("two texture-coordinate sets, emissive", base_frame(vec![point, sky], d)));
+    v
+}
+
+fn base_frame(lights: Vec<Light>, draws: Vec<Draw>) -> Frame {
+    base(eye(), lights, draws)
+}
+
+fn nearest_sampler() -> Sampler {
+    Sampler { mag: Filter::Nearest, min: Filter::Nearest, mipmap: None, ..Sampler::default() }
 }
 
 fn out_dir() -> PathBuf {
