@@ -29,7 +29,17 @@ pub fn compare(dir: &Path, name: &str, image: &Rendered) {
         panic!("{} is missing: run with BLESS=1 to create it", reference.display());
     };
     let expected = expected.to_rgba8();
-    assert_eq!(expected.dimensions(), actual.dimensions(), "size differs from {}", reference.display());
+    let side = |suffix: &str| dir.join(format!("{name}-{suffix}.png"));
+    if expected.dimensions() != actual.dimensions() {
+        actual.save(side("actual")).unwrap();
+        panic!(
+            "{name}: {:?} pixels, but {} has {:?}; see {} (BLESS=1 to accept)",
+            actual.dimensions(),
+            reference.display(),
+            expected.dimensions(),
+            side("actual").display()
+        );
+    }
     let (width, height) = actual.dimensions();
     let mut diff = image::RgbaImage::new(width, height);
     let mut bad = 0usize;
@@ -44,7 +54,6 @@ pub fn compare(dir: &Path, name: &str, image: &Rendered) {
     }
     let allowed = (PIXEL_SHARE * (width * height) as f64) as usize;
     if bad > allowed {
-        let side = |suffix: &str| dir.join(format!("{name}-{suffix}.png"));
         actual.save(side("actual")).unwrap();
         diff.save(side("diff")).unwrap();
         panic!(
