@@ -56,6 +56,7 @@ fn the_readme_contact_sheet_shows_the_examples_goldens() {
         "attenuation_and_cones",
         "materials",
         "small_game",
+        "textures",
     ];
     let panels: Vec<Panel> = names
         .iter()
