@@ -6,6 +6,7 @@
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use glam::{Mat4, Vec3};
 use lighting_math::{Attenuation, Light};
+use material::texture::{ColorSpace, Texture, TextureRef, Textures};
 use material::{Camera, Draw, Frame, Material, Mesh, Output, ShadingMode};
 use std::sync::Arc;
 
@@ -57,6 +58,29 @@ fn bench(c: &mut Criterion) {
             let id = BenchmarkId::new(mode.name(), format!("{lights}_lights"));
             group.bench_with_input(id, &f, |b, f| b.iter(|| gpu.render(f).expect("render")));
         }
+    }
+    group.finish();
+    textured(c, &mut gpu, &mesh);
+}
+
+/// The same frames with a base colour texture (256×256, trilinear) on every sphere: the cost of
+/// the textured variants (the untextured group above must not change with textures).
+fn textured(c: &mut Criterion, gpu: &mut render_wgpu::Renderer, mesh: &Arc<Mesh>) {
+    let mut planar = (**mesh).clone();
+    planar.uv0 = Some(planar.positions.iter().map(|p| glam::Vec2::new(0.5 + 0.5 * p.x, 0.5 - 0.5 * p.y)).collect());
+    let planar = Arc::new(planar);
+    let texels: Vec<u8> = (0..256u32 * 256).flat_map(|i| [(i % 256) as u8, (i / 256) as u8, 128, 255]).collect();
+    let texture = Arc::new(Texture::from_rgba8(256, 256, texels, ColorSpace::Srgb).expect("texture"));
+    let textures = Textures { base: Some(TextureRef::new(texture)), ..Textures::NONE };
+    let mut group = c.benchmark_group("wgpu_render_1280x720_textured");
+    group.sample_size(10);
+    for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+        let mut f = frame(&planar, mode, 8, 1280, 720);
+        for d in &mut f.draws {
+            d.textures = textures.clone();
+        }
+        let id = BenchmarkId::new(mode.name(), "8_lights");
+        group.bench_with_input(id, &f, |b, f| b.iter(|| gpu.render(f).expect("render")));
     }
     group.finish();
 }

@@ -9,7 +9,8 @@
 //!   lighting against lighting-math's f64 reference, see [`Renderer::shade_points`]).
 //! - Lights are a storage buffer of [`LightRaw`] read in a loop: any number of lights (up to the
 //!   device's storage-binding size), no pipeline rebuilt when the count changes. Pipelines are
-//!   cached per (shading mode, culling, mirroring, depth pre-pass, target format) and built once.
+//!   cached per (shading mode, culling, mirroring, depth pre-pass, textured, target format) and
+//!   built once.
 //! - Vertices are pulled from storage buffers (one upload per mesh, kept while the mesh lives).
 //!   Flat triangles are lit once each, by a compute pass (`cs_flat`) before the render pass, as
 //!   raster-cpu lights them: the face normal `cross(p1 − p0, p2 − p0)` in the mesh's winding
@@ -25,6 +26,22 @@
 //!   rule, depth 0..1 with a less test, counter-clockwise front faces (clockwise for mirrored
 //!   transforms, which so keep their front faces).
 //! - Non-finite vertices are left to the GPU's clipper (raster-cpu drops such triangles).
+//! - Textures ([`material::Textures`], whose doc is the semantics): a textured draw uses
+//!   pipeline variants of its own, built from `textured.wgsl` (a module compiled when a frame
+//!   first has a textured draw), so untextured draws run the very shaders, bindings and uniforms
+//!   they did before textures existed. Each `Texture` is uploaded once with every mip level of
+//!   material's chain (`Rgba8UnormSrgb` for sRGB colour, `Rgba8Unorm` for linear data), kept
+//!   while its `Arc` lives; samplers are cached by value, `mipmap: None` as mipmap filter
+//!   nearest with `lod_max_clamp` 0.25 (Vulkan's non-mipmapped minification: level 0, min
+//!   filter). A draw's texture uniform holds each texture's set and `KHR_texture_transform` as a
+//!   2×3 affine map; a mesh's texture coordinates (and tangents, for normal maps) are uploaded
+//!   when a textured draw first needs them. Phong pixels scale m_d (after the vertex colour), m_a
+//!   and m_e by their texels and take the normal map's N; Gouraud vertices and flat faces keep
+//!   the part of the lighting the base texture scales apart from the rest, and each pixel is
+//!   `scaled · base + rest + m_e · emissive`. An alpha mask discards in the depth pre-pass as in
+//!   the shading passes, so what lies behind a cut pixel shows. Textures are sampled with
+//!   `textureSample` (λ from the 2×2 quad's derivatives, where raster-cpu's are analytic; both
+//!   within the parity tolerance).
 //! - Nothing panics on a frame: wgpu's errors go to an uncaptured-error handler and come back as
 //!   [`GpuError`], as does a lost device; limits are checked before they are hit.
 //!

@@ -32,6 +32,49 @@ pub(crate) struct MeshPart {
     pub textured: Option<TexturedPart>,
 }
 
+impl MeshPart {
+    /// Uploads the part's texture coordinates unless they are, and its tangents when
+    /// `tangents` unless they are, and rebinds what changed (`zeros` where the mesh has none).
+    fn ensure_textured(
+        &mut self,
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        mesh: &Mesh,
+        tangents: bool,
+        zeros: &wgpu::Buffer,
+    ) {
+        let has_tangents = self.textured.as_ref().is_some_and(|t| t.tangents.is_some());
+        if self.textured.is_some() && (has_tangents || !tangents) {
+            return;
+        }
+        let old = self.textured.take();
+        let uvs = match old.as_ref() {
+            Some(t) => t.uvs.clone(),
+            None => upload_uvs(device, mesh, self.subset.as_deref()),
+        };
+        let tangents = match old.and_then(|t| t.tangents) {
+            Some(b) => Some(b),
+            None if tangents => upload_tangents(device, mesh, self.subset.as_deref()),
+            None => None,
+        };
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("kappa mesh textured"),
+            layout,
+            entries: &[
+                storage_entry(0, &self.vertices),
+                storage_entry(1, &self.indices),
+                storage_entry(2, uvs.as_ref().unwrap_or(zeros)),
+                storage_entry(3, tangents.as_ref().unwrap_or(zeros)),
+            ],
+        });
+        self.textured = Some(TexturedPart { bind_group, uvs, tangents });
+    }
+}
+
+fn storage_entry(binding: u32, buffer: &wgpu::Buffer) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry { binding, resource: buffer.as_entire_binding() }
+}
+
 /// The texture coordinates and tangents of a part, and its bind group for textured pipelines.
 #[derive(Debug)]
 pub(crate) struct TexturedPart {
@@ -104,36 +147,9 @@ impl MeshCache {
             })
         });
         let Some(entry) = self.entries.get_mut(&key(mesh)) else { return };
+        let want_tangents = tangents && mesh.tangents.is_some();
         for part in &mut entry.buffers.parts {
-            let have_tangents = part.textured.as_ref().is_some_and(|t| t.tangents.is_some());
-            let want_tangents = tangents && mesh.tangents.is_some();
-            if part.textured.is_some() && (have_tangents || !want_tangents) {
-                continue;
-            }
-            let old = part.textured.take();
-            let uvs = match old.as_ref() {
-                Some(t) => t.uvs.clone(),
-                None => upload_uvs(device, mesh, part.subset.as_deref()),
-            };
-            let tangent_buffer = match old.and_then(|t| t.tangents) {
-                Some(b) => Some(b),
-                None if want_tangents => upload_tangents(device, mesh, part.subset.as_deref()),
-                None => None,
-            };
-            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("kappa mesh textured"),
-                layout,
-                entries: &[
-                    wgpu::BindGroupEntry { binding: 0, resource: part.vertices.as_entire_binding() },
-                    wgpu::BindGroupEntry { binding: 1, resource: part.indices.as_entire_binding() },
-                    wgpu::BindGroupEntry { binding: 2, resource: uvs.as_ref().unwrap_or(zeros).as_entire_binding() },
-                    wgpu::BindGroupEntry {
-                        binding: 3,
-                        resource: tangent_buffer.as_ref().unwrap_or(zeros).as_entire_binding(),
-                    },
-                ],
-            });
-            part.textured = Some(TexturedPart { bind_group, uvs, tangents: tangent_buffer });
+            part.ensure_textured(device, layout, mesh, want_tangents, zeros);
         }
     }
 

@@ -385,7 +385,7 @@ fn textured_scenes(m: &Meshes) -> Vec<(&'static str, Frame)> {
                         Quat::from_rotation_y(x),
                         Vec3::new(x, 0.5, 0.0),
                     ),
-                    lit.clone(),
+                    lit,
                     mode,
                 ),
                 two_sets.clone(),

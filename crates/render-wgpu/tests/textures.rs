@@ -45,7 +45,8 @@ fn check_pixels(what: &str, r: &Rendered, tolerance: f32, expected: impl Fn(u32,
     for y in 0..r.height {
         for x in 0..r.width {
             let d = diff(r.linear[(y * r.width + x) as usize], expected(x, y));
-            if !(d <= worst.0) {
+            // NaN counts as the worst.
+            if d.is_nan() || d > worst.0 {
                 worst = (d, x, y);
             }
         }
@@ -286,7 +287,7 @@ fn alpha_mask_cuts_colour_and_depth() {
         let r = render(&mut gpu, &masked_scene(front, back, 0.6, true));
         // 0.6 · alpha < 0.5 for alpha 0 and 200/255: columns 0 and 2 are cut, and show the quad
         // behind, at its depth.
-        let cut = |x: u32| (x / 4) % 2 == 0;
+        let cut = |x: u32| (x / 4).is_multiple_of(2);
         check_pixels(
             &format!("{front:?} over {back:?}"),
             &r,
@@ -457,7 +458,7 @@ fn emissive_textures_scale_m_e() {
     let textures = Textures { emissive: Some(emissive), base: Some(base), ..Textures::NONE };
     let quad = Arc::new(screen_quad(16, 16, Vec2::ZERO, Vec2::ONE));
     for mode in MODES {
-        let draw = textured_draw(&quad, Mat4::IDENTITY, glow.clone(), mode, textures.clone());
+        let draw = textured_draw(&quad, Mat4::IDENTITY, glow, mode, textures.clone());
         let mut f = screen_frame(16, 16, vec![draw]);
         f.lights = vec![Light::directional(Vec3::NEG_Z, Vec3::ONE, 1.0)];
         let r = render(&mut gpu, &f);
@@ -516,4 +517,29 @@ fn textures_beyond_the_device_limits_are_errors() {
     let t = TextureRef { sampler: nearest(), ..TextureRef::new(gradient(4, 4)) };
     let r = render(&mut gpu, &quad_frame(16, 16, (Vec2::ZERO, Vec2::ONE), ShadingMode::Phong, base_only(t.clone())));
     check_pixels("after the error", &r, TEXEL_TOLERANCE, model(&t, 16, 16, (Vec2::ZERO, Vec2::ONE)));
+}
+
+#[test]
+fn split_meshes_keep_their_texture_coordinates_and_tangents() {
+    let Some(mut gpu) = common::gpu("split textured") else { return };
+    // Storage bindings of 4 KiB: the plane's 289 vertices (36 bytes each) go in three parts,
+    // each with its own coordinates and tangents; the image must not change.
+    let mut limits = gpu.adapter().limits();
+    limits.max_storage_buffer_binding_size = 4096;
+    let mut small = Renderer::with_limits(limits).expect("a device with 4 KiB storage bindings");
+    let plane = Arc::new(material::shapes::plane(2.0, 16));
+    let bumps = painted(8, 8, ColorSpace::Linear, |x, y| [128 + 12 * x as u8, 200 - 10 * y as u8, 220, 255]);
+    let textures = Textures {
+        normal: Some(NormalMap { texture: TextureRef::new(bumps), scale: 1.0 }),
+        ..base_only(TextureRef::new(gradient(8, 8)))
+    };
+    let lit = Material::new(Vec3::splat(0.1), Vec3::splat(0.8), Vec3::splat(0.3), Vec3::ZERO, 20.0).expect("material");
+    for mode in [ShadingMode::Gouraud, ShadingMode::Phong] {
+        let facing = Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2);
+        let mut f = screen_frame(32, 32, vec![textured_draw(&plane, facing, lit, mode, textures.clone())]);
+        f.lights = vec![Light::point(Vec3::new(0.4, 0.6, 1.5), Vec3::ONE, 1.0), ambient_light()];
+        let (whole, parts) = (render(&mut gpu, &f), render(&mut small, &f));
+        assert!(whole.depth.iter().all(|d| *d < 1.0), "{mode:?}: the plane fills the image");
+        assert_eq!(whole.linear, parts.linear, "{mode:?}: a split mesh renders as the whole one");
+    }
 }
