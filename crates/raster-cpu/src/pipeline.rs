@@ -275,6 +275,8 @@ pub(crate) fn render_frame(
         precision,
         background: frame.output.background,
         cull_lights,
+        textured: buf.infos.iter().any(|i| i.valid && i.tex.shade),
+        masked: buf.infos.iter().any(|i| i.valid && i.tex.mask),
     };
     let job = TileJob {
         encoder: Encoder::new(frame.output.encoding),
@@ -366,25 +368,17 @@ fn render_tile_impl(
         s.z.fill(1.0);
         s.ids.fill(NONE);
         s.kind.fill(kind::EMPTY);
-        for c in chunks {
-            let (ids, boxes) = c.bins.tile_boxes(i);
-            for (&id, b) in ids.iter().zip(boxes) {
-                // A part of a heavy tile: the triangles outside it are skipped by their bounds.
-                let outside = b[0] > local[2] || b[2] < local[0] || b[1] > local[3] || b[3] < local[1];
-                if whole || !outside {
-                    let tri = ctx.tri(id);
-                    if tri.masked {
-                        texturing::resolve_masked(ctx, tri, id, &rect, &mut s.z, &mut s.ids);
-                    } else {
-                        resolve(tri, id, &rect, &mut s.z, &mut s.ids);
-                    }
-                }
-            }
+        match ctx.masked {
+            true => resolve_tile::<true>(ctx, chunks, (i, &rect), (local, whole), s),
+            false => resolve_tile::<false>(ctx, chunks, (i, &rect), (local, whole), s),
         }
         let t = job.add(0, t);
         let t = match ctx.precision {
             Precision::Fast(_) => {
-                counts.visible = shade::attributes(ctx, &rect, s);
+                counts.visible = match ctx.textured {
+                    true => shade::attributes::<true>(ctx, &rect, s),
+                    false => shade::attributes::<false>(ctx, &rect, s),
+                };
                 let t = job.add(1, t);
                 shade::light_blocks(ctx, level, s, &mut counts);
                 job.add(2, t)
@@ -401,6 +395,34 @@ fn render_tile_impl(
         job.add(3, t);
     }
     counts
+}
+
+/// The depth resolve of tile `i`'s binned triangles over `rect` (`local` in the tile's
+/// coordinates, `whole` when it is the whole tile). `MASKED`: the frame has alpha-masked draws,
+/// whose triangles take [`texturing::resolve_masked`].
+#[inline(always)]
+fn resolve_tile<const MASKED: bool>(
+    ctx: &ShadeCtx,
+    chunks: &[Chunk],
+    (i, rect): (usize, &TileRect),
+    (local, whole): ([u8; 4], bool),
+    s: &mut TileScratch,
+) {
+    for c in chunks {
+        let (ids, boxes) = c.bins.tile_boxes(i);
+        for (&id, b) in ids.iter().zip(boxes) {
+            // A part of a heavy tile: the triangles outside it are skipped by their bounds.
+            let outside = b[0] > local[2] || b[2] < local[0] || b[1] > local[3] || b[3] < local[1];
+            if whole || !outside {
+                let tri = ctx.tri(id);
+                if MASKED && tri.masked {
+                    texturing::resolve_masked(ctx, tri, id, rect, &mut s.z, &mut s.ids);
+                } else {
+                    resolve(tri, id, rect, &mut s.z, &mut s.ids);
+                }
+            }
+        }
+    }
 }
 
 /// Fills a tile no triangle may cover with the background.

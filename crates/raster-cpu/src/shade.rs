@@ -51,6 +51,11 @@ pub(crate) struct ShadeCtx<'a> {
     pub background: Vec3,
     /// Cull lights per block (off only to test that culling changes nothing).
     pub cull_lights: bool,
+    /// Some draw of the frame is textured (else the attribute pass is compiled without the
+    /// textured branch: an untextured frame runs exactly the untextured code).
+    pub textured: bool,
+    /// Some draw of the frame is alpha-masked (likewise for the depth resolve).
+    pub masked: bool,
 }
 
 impl ShadeCtx<'_> {
@@ -130,14 +135,14 @@ pub(crate) fn vertex(ctx: &ShadeCtx, id: u32, tri: &Tri, k: usize) -> VertexAttr
     VertexAttr { world: ctx.verts.world[v], normal: ctx.verts.normal[v], tint }
 }
 
-fn prep(ctx: &ShadeCtx, id: u32) -> Prep {
+fn prep<const TEXTURED: bool>(ctx: &ShadeCtx, id: u32) -> Prep {
     let tri = ctx.tri(id);
     let mut p = Prep {
         id,
         mode: tri.mode,
         draw: tri.draw,
         has_tint: ctx.infos[tri.draw as usize].has_tint,
-        textured: ctx.infos[tri.draw as usize].tex.shade,
+        textured: TEXTURED && ctx.infos[tri.draw as usize].tex.shade,
         edges: tri.edges,
         inv_w: tri.inv_w,
         flat: tri.flat,
@@ -173,9 +178,10 @@ fn prep(ctx: &ShadeCtx, id: u32) -> Prep {
     p
 }
 
-/// The attribute pass of the fast path over every lane group of the tile.
+/// The attribute pass of the fast path over every lane group of the tile (`TEXTURED`: the
+/// frame has textured draws, whose triangles take [`texturing::interpolate`]).
 #[inline(always)]
-pub(crate) fn attributes(ctx: &ShadeCtx, rect: &TileRect, s: &mut TileScratch) -> usize {
+pub(crate) fn attributes<const TEXTURED: bool>(ctx: &ShadeCtx, rect: &TileRect, s: &mut TileScratch) -> usize {
     // Triangles prepared in this tile, direct-mapped by id (a triangle usually spans several
     // lane groups, and a lane group usually shows few triangles).
     let mut cache: [Option<Prep>; PREP_CACHE] = [const { None }; PREP_CACHE];
@@ -206,14 +212,14 @@ pub(crate) fn attributes(ctx: &ShadeCtx, rect: &TileRect, s: &mut TileScratch) -
             let p = match entry {
                 Some(p) if p.id == t => p,
                 _ => {
-                    let p = prep(ctx, t);
-                    if p.textured {
+                    let p = prep::<TEXTURED>(ctx, t);
+                    if TEXTURED && p.textured {
                         s.tex_prep[c] = texturing::prep(ctx, t, ctx.tri(t));
                     }
                     entry.insert(p)
                 }
             };
-            if p.textured {
+            if TEXTURED && p.textured {
                 let tp = s.tex_prep[c];
                 texturing::interpolate(ctx, p, &tp, px0, py, &ids, slot0, s);
             } else {
