@@ -122,6 +122,17 @@ fn mapped_normal(n_in: vec3<f32>, t: vec4<f32>, texel: vec3<f32>) -> vec3<f32> {
     return select(p, n, all(p == z));
 }
 
+// The untextured material of a textured draw at a point of vertex colour `tint`: m_d · tint, and
+// m_a · tint where m_a follows the base colour (a base texture and ambient_from_base), since the
+// vertex colour scales the base colour.
+fn tex_surface(tint: vec3<f32>) -> SurfaceIn {
+    var s = surface(tint);
+    if has(TEX_AMBIENT_FROM_BASE) {
+        s.ambient = s.ambient * tint;
+    }
+    return s;
+}
+
 // The terms the frame sums, split into the part the base texture scales and the rest.
 struct Split {
     scaled: vec3<f32>,
@@ -158,7 +169,7 @@ fn cs_flat_tex(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgr
     let cross_n = cross(b.world - a.world, c.world - a.world);
     let normal = select(cross_n, -cross_n, draw.mirrored != 0u);
     let centroid = (a.world + b.world + c.world) / 3.0;
-    let s = surface((a.tint + b.tint + c.tint) / 3.0);
+    let s = tex_surface((a.tint + b.tint + c.tint) / 3.0);
     let all = full_list(frame.shading);
     let front = shade_list(frame.shading, centroid, normal, false, s, all);
     var back = front;
@@ -218,7 +229,7 @@ struct GouraudTexOut {
 fn vs_gouraud_tex(@builtin(vertex_index) vi: u32) -> GouraudTexOut {
     let v = fetch(vi);
     let all = full_list(frame.shading);
-    let s = surface(v.tint);
+    let s = tex_surface(v.tint);
     let front = split(shade_list(frame.shading, v.world, v.normal, false, s, all));
     var back = front;
     if frame.shading.two_sided != 0u {
@@ -266,7 +277,8 @@ fn vs_phong_tex(@builtin(vertex_index) vi: u32) -> PhongTexOut {
 fn fs_phong_tex(v: PhongTexOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
     let t = sample_textures(v.uv);
     cut(t.base);
-    var s = surface(v.tint * t.base.rgb);
+    var s = tex_surface(v.tint);
+    s.diffuse = s.diffuse * t.base.rgb;
     if has(TEX_AMBIENT_FROM_BASE) {
         s.ambient = s.ambient * t.base.rgb;
     }

@@ -319,7 +319,7 @@ impl TexturesRaw {
                 | flag(t.emissive.is_some(), TEX_EMISSIVE)
                 | flag(normal.is_some(), TEX_NORMAL)
                 | flag(t.alpha_cutoff.is_some(), TEX_MASK)
-                | flag(t.ambient_from_base, TEX_AMBIENT_FROM_BASE),
+                | flag(t.base.is_some() && t.ambient_from_base, TEX_AMBIENT_FROM_BASE),
             base_alpha: t.base_alpha,
             alpha_cutoff: t.alpha_cutoff.unwrap_or(0.0),
             normal_scale: normal.map_or(1.0, |n| n.scale),

@@ -44,8 +44,10 @@ pub struct NormalMap {
 /// The textures of one draw. Every texture is optional; a draw without any
 /// ([`Textures::is_empty`]) is shaded exactly as before textures existed, at no extra cost.
 ///
-/// Per pixel (before lighting): `m_d ← m_d · base.rgb` (after the vertex colour), `m_a ← m_a ·
-/// base.rgb` when [`Textures::ambient_from_base`], `m_e ← m_e · emissive.rgb`, and a normal map
+/// Per pixel (before lighting): `m_d ← m_d · vertex colour · base.rgb`, `m_a ← m_a · vertex
+/// colour · base.rgb` when there is a base texture and [`Textures::ambient_from_base`] (the
+/// vertex colour scales the base colour, which m_a then follows; otherwise m_a is left as set, as
+/// in untextured draws, where vertex colours scale m_d only), `m_e ← m_e · emissive.rgb`, and a normal map
 /// replaces the interpolated normal (per-pixel shading only: Gouraud and flat shading light
 /// vertices and faces, where a map has no meaning). Gouraud shading lights each vertex with the
 /// untextured material, split into the part the texture scales and the rest, interpolates both
@@ -65,8 +67,9 @@ pub struct Textures {
     pub alpha_cutoff: Option<f32>,
     /// The base colour factor's alpha.
     pub base_alpha: f32,
-    /// m_a follows the base texture (glTF materials, and scene-file materials that do not set
-    /// `ambient`); `false` keeps m_a as set.
+    /// m_a follows the base colour, texture and vertex colour (glTF materials, and scene-file
+    /// materials that do not set `ambient`); `false` keeps m_a as set. Read only with a base
+    /// texture.
     pub ambient_from_base: bool,
 }
 
