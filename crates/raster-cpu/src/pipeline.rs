@@ -369,14 +369,14 @@ fn render_tile_impl(
         s.ids.fill(NONE);
         s.kind.fill(kind::EMPTY);
         match ctx.masked {
-            true => resolve_tile::<true>(ctx, chunks, (i, &rect), (local, whole), s),
+            true => resolve_masked_tile(level, ctx, chunks, (i, &rect), (local, whole), s),
             false => resolve_tile::<false>(ctx, chunks, (i, &rect), (local, whole), s),
         }
         let t = job.add(0, t);
         let t = match ctx.precision {
             Precision::Fast(_) => {
                 counts.visible = match ctx.textured {
-                    true => shade::attributes::<true>(ctx, &rect, s),
+                    true => textured_attributes(level, ctx, &rect, s),
                     false => shade::attributes::<false>(ctx, &rect, s),
                 };
                 let t = job.add(1, t);
@@ -395,6 +395,44 @@ fn render_tile_impl(
         job.add(3, t);
     }
     counts
+}
+
+multiversion! {
+    /// [`shade::attributes`] of a frame with textured draws, out of line (and compiled for
+    /// each SIMD level on its own): inlined into [`render_tile`], it would change the code of
+    /// the untextured frames' tile loop.
+    #[inline(never)]
+    fn textured_attributes(ctx: &ShadeCtx<'_>, rect: &TileRect, s: &mut TileScratch) -> usize => textured_attributes_impl
+}
+
+#[inline(always)]
+fn textured_attributes_impl(_level: SimdLevel, ctx: &ShadeCtx, rect: &TileRect, s: &mut TileScratch) -> usize {
+    shade::attributes::<true>(ctx, rect, s)
+}
+
+multiversion! {
+    /// [`resolve_tile`] of a frame with alpha-masked draws, out of line (as
+    /// [`textured_attributes`]).
+    #[inline(never)]
+    fn resolve_masked_tile(
+        ctx: &ShadeCtx<'_>,
+        chunks: &[Chunk],
+        tile: (usize, &TileRect),
+        part: ([u8; 4], bool),
+        s: &mut TileScratch,
+    ) => resolve_masked_tile_impl
+}
+
+#[inline(always)]
+fn resolve_masked_tile_impl(
+    _level: SimdLevel,
+    ctx: &ShadeCtx,
+    chunks: &[Chunk],
+    tile: (usize, &TileRect),
+    part: ([u8; 4], bool),
+    s: &mut TileScratch,
+) {
+    resolve_tile::<true>(ctx, chunks, tile, part, s)
 }
 
 /// The depth resolve of tile `i`'s binned triangles over `rect` (`local` in the tile's

@@ -203,10 +203,12 @@ impl Default for TileScratch {
             pos: Box::new([[0.0; TILE_PX]; 3]),
             nrm: Box::new([[0.0; TILE_PX]; 3]),
             tint: Box::new([[1.0; TILE_PX]; 3]),
-            amb: Box::new([[1.0; TILE_PX]; 3]),
-            emi: Box::new([[1.0; TILE_PX]; 3]),
             color: Box::new([[0.0; TILE_PX]; 3]),
             out: Box::new([[0.0; BLOCK_PX]; 3]),
+            // The textured draws' buffers last, so that the others keep their places in memory
+            // (and their cache behaviour) whether or not a frame has textures.
+            amb: Box::new([[1.0; TILE_PX]; 3]),
+            emi: Box::new([[1.0; TILE_PX]; 3]),
             tex_prep: Box::new([TexPrep::default(); PREP_CACHE]),
             lighting: Lighting::default(),
             culler: Culler::default(),

@@ -69,10 +69,7 @@ impl Bary {
 
 /// The textured counterpart of the attribute pass's `interpolate`: writes triangle `p`'s
 /// attributes (and texels) into its lanes of the lane group at `slot0`, first pixel (px0, py).
-///
-/// Kept out of line: inlined into the attribute pass, it would change the code of the
-/// untextured triangles' loop around it (they must pay nothing for textures).
-#[inline(never)]
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn interpolate(
     ctx: &ShadeCtx,

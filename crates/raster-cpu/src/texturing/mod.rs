@@ -225,7 +225,7 @@ fn world_tangent(m: &Mat3, t: Vec4) -> Vec4 {
     (*m * t.truncate()).extend(t.w)
 }
 
-/// Gathers [`TexPrep`] for triangle `id` (fast path); out of line, as [`interpolate`].
+/// Gathers [`TexPrep`] for triangle `id` (fast path), out of line (once per triangle and tile).
 #[inline(never)]
 pub(crate) fn prep(ctx: &ShadeCtx, id: u32, tri: &Tri) -> TexPrep {
     let d = tri.draw as usize;
