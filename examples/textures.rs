@@ -34,10 +34,8 @@ fn bumps(size: u32, k: f32) -> Arc<Texture> {
     for y in 0..size {
         for x in 0..size {
             let (u, v) = ((x as f32 + 0.5) / size as f32, (y as f32 + 0.5) / size as f32);
-            let (dhdu, dhdv) = (
-                0.35 * (tau * k * u).cos() * (tau * k * v).sin(),
-                0.35 * (tau * k * u).sin() * (tau * k * v).cos(),
-            );
+            let (dhdu, dhdv) =
+                (0.35 * (tau * k * u).cos() * (tau * k * v).sin(), 0.35 * (tau * k * u).sin() * (tau * k * v).cos());
             // +x along u, +y up in the image (against v), +z out of the surface.
             let n = Vec3::new(-dhdu, dhdv, 1.0).normalize();
             let enc = |c: f32| ((c * 0.5 + 0.5) * 255.0 + 0.5) as u8;

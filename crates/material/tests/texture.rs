@@ -183,10 +183,7 @@ fn the_texture_transform_is_offset_rotation_scale() {
 
 #[test]
 fn bad_textures_are_refused_with_the_reason() {
-    assert_eq!(
-        Texture::from_rgba8(0, 4, vec![], ColorSpace::Srgb),
-        Err(TextureError::Size { width: 0, height: 4 })
-    );
+    assert_eq!(Texture::from_rgba8(0, 4, vec![], ColorSpace::Srgb), Err(TextureError::Size { width: 0, height: 4 }));
     assert!(matches!(
         Texture::from_rgba8(MAX_TEXTURE_SIDE + 1, 1, vec![0; 4 * (MAX_TEXTURE_SIDE as usize + 1)], ColorSpace::Srgb),
         Err(TextureError::Size { .. })

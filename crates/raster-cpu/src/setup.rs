@@ -172,12 +172,13 @@ fn setup_chunk_impl(
     {
         if info.tex.shade {
             let (scaled, rest) = split_surfaces(&info.surface, info.tex.ambient);
-            shade_flat(level, lighting, &rest, info.has_tint, chunk);
+            shade_flat(level, lighting, &rest, (info.has_tint, false), chunk);
             let Chunk { tris, flat_rest, .. } = chunk;
             flat_rest.extend(tris.iter().map(|t| t.flat));
-            shade_flat(level, lighting, &scaled, info.has_tint, chunk);
+            // The vertex colour scales the base colour, so m_a too where m_a follows it.
+            shade_flat(level, lighting, &scaled, (info.has_tint, info.tex.ambient), chunk);
         } else {
-            shade_flat(level, lighting, &info.surface, info.has_tint, chunk);
+            shade_flat(level, lighting, &info.surface, (info.has_tint, false), chunk);
         }
     }
     let t = std::time::Instant::now();
@@ -186,12 +187,13 @@ fn setup_chunk_impl(
     ctx.binning_ns.fetch_add(t.elapsed().as_nanos() as u64, std::sync::atomic::Ordering::Relaxed);
 }
 
-/// Lights the chunk's flat triangles in one batch and stores their colours.
+/// Lights the chunk's flat triangles in one batch and stores their colours; `(tinted,
+/// tint_ambient)`: the triangles' vertex colours scale m_d, and m_a too.
 fn shade_flat(
     level: lighting_math::SimdLevel,
     lighting: &Lighting,
     surface: &Surface,
-    tinted: bool,
+    (tinted, tint_ambient): (bool, bool),
     chunk: &mut Chunk,
 ) {
     let f = &mut chunk.flat;
@@ -204,7 +206,7 @@ fn shade_flat(
         normal: [&f.nrm[0], &f.nrm[1], &f.nrm[2]],
         back_facing: &f.back,
         tint: tinted.then_some([&f.tint[0][..], &f.tint[1][..], &f.tint[2][..]]),
-        ambient_tint: None,
+        ambient_tint: (tinted && tint_ambient).then_some([&f.tint[0][..], &f.tint[1][..], &f.tint[2][..]]),
         emissive_tint: None,
     };
     let [o0, o1, o2] = &mut f.out;
@@ -365,7 +367,10 @@ fn finish_flat(ctx: &SetupCtx, src: &Source, back_facing: bool, before: usize, c
             f.slot.extend(core::iter::repeat_n(slot, pieces));
         }
         Precision::Reference => {
-            let s = src.info.surface.tinted(tint);
+            let mut s = src.info.surface.tinted(tint);
+            if src.info.tex.shade && src.info.tex.ambient {
+                s.ambient *= tint;
+            }
             let terms = src.lighting.shade_f64(centroid, n, back_facing, &s);
             let set = src.lighting.options().terms;
             let (c, rest) = match src.info.tex.shade {

@@ -319,15 +319,24 @@ pub(crate) fn light_draw(precision: Precision, draw: &Draw, info: &DrawInfo, lig
             let Vertices { world, normal, front, back, front_rest, back_rest, .. } = v;
             let (world, normal) = (&world[range.clone()], &normal[range.clone()]);
             let job = Job { level, lighting, world, normal, tint };
-            job.run(&surface, &mut front[range.clone()], two_sided.then(|| &mut back[range.clone()]));
+            // The vertex colour scales the base colour, so m_a too where m_a follows it.
+            let tint_ambient = textured && info.tex.ambient;
+            job.run(&surface, tint_ambient, &mut front[range.clone()], two_sided.then(|| &mut back[range.clone()]));
             if let Some(rest) = rest {
-                job.run(&rest, &mut front_rest[range.clone()], two_sided.then(|| &mut back_rest[range.clone()]));
+                let (f, b) = (&mut front_rest[range.clone()], two_sided.then(|| &mut back_rest[range.clone()]));
+                job.run(&rest, false, f, b);
             }
         }
         Precision::Reference => {
             let set = lighting.options().terms;
             for i in 0..n {
-                let s = if let Some(t) = tint { info.surface.tinted(t[i]) } else { info.surface };
+                let mut s = if let Some(t) = tint { info.surface.tinted(t[i]) } else { info.surface };
+                if let Some(t) = tint
+                    && textured
+                    && info.tex.ambient
+                {
+                    s.ambient *= t[i];
+                }
                 let (p, nv) = (v.world[base + i].as_dvec3(), v.normal[base + i].as_dvec3());
                 for back in [false, true] {
                     if back && !two_sided {
@@ -360,13 +369,14 @@ struct Job<'a> {
 }
 
 impl Job<'_> {
-    /// Lights every vertex with `surface` into `front` (and `back` when given).
-    fn run(&self, surface: &lighting_math::Surface, front: &mut [Vec3], back: Option<&mut [Vec3]>) {
+    /// Lights every vertex with `surface` into `front` (and `back` when given); the vertex
+    /// colours scale m_d, and m_a too when `tint_ambient`.
+    fn run(&self, surface: &lighting_math::Surface, tint_ambient: bool, front: &mut [Vec3], back: Option<&mut [Vec3]>) {
         let job = |c: usize, front: &mut [Vec3], back: Option<&mut [Vec3]>| {
             let s = c * BATCH;
             let t = self.tint.map(|t| &t[s..s + front.len()]);
             let (w, nm) = (&self.world[s..s + front.len()], &self.normal[s..s + front.len()]);
-            light_batch(self.level, self.lighting, surface, w, nm, t, front, back);
+            light_batch(self.level, self.lighting, (surface, tint_ambient), w, nm, t, front, back);
         };
         match back {
             Some(back) => front
@@ -380,12 +390,12 @@ impl Job<'_> {
 }
 
 /// Lights up to [`BATCH`] vertices through the SIMD batch (front faces, and back faces when
-/// `back` is given).
+/// `back` is given); the vertex colours `tint` scale m_d, and m_a too when `tint_ambient`.
 #[allow(clippy::too_many_arguments)]
 fn light_batch(
     level: SimdLevel,
     lighting: &Lighting,
-    surface: &lighting_math::Surface,
+    (surface, tint_ambient): (&lighting_math::Surface, bool),
     world: &[Vec3],
     normal: &[Vec3],
     tint: Option<&[Vec3]>,
@@ -418,7 +428,7 @@ fn light_batch(
             normal: [&nrm[0][..n], &nrm[1][..n], &nrm[2][..n]],
             back_facing: if side { &TRUE[..n] } else { &[] },
             tint: tint.map(|_| [&tnt[0][..n], &tnt[1][..n], &tnt[2][..n]]),
-            ambient_tint: None,
+            ambient_tint: tint.filter(|_| tint_ambient).map(|_| [&tnt[0][..n], &tnt[1][..n], &tnt[2][..n]]),
             emissive_tint: None,
         };
         let [o0, o1, o2] = &mut out;

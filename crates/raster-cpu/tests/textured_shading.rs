@@ -90,10 +90,24 @@ fn ambient_follows_the_base_texture_only_when_asked() {
             let textures =
                 Textures { ambient_from_base: from_base, ..with_base(bound(tex.clone(), nearest(Wrap::Repeat))) };
             let mesh = quad(&f, (0.0, 0.0), (16.0, 16.0), 0.5, UNIT);
-            let d = textured(mesh, ambient_only(ma), mode, textures);
+            let d = textured(mesh, ambient_only(ma), mode, textures.clone());
             let want = if from_base { ma * srgb(c) } else { ma };
             for img in renders(f.clone(), vec![d]) {
                 close(at(&img, 8, 8), want, 1e-6, &format!("{} ambient_from_base = {from_base}", mode.name()));
+            }
+            // The vertex colour scales the base colour, so m_a too where m_a follows it.
+            let vc = Vec3::new(0.25, 1.0, 0.5);
+            let mut mesh = quad(&f, (0.0, 0.0), (16.0, 16.0), 0.5, UNIT);
+            mesh.colors = Some(vec![vc; mesh.positions.len()]);
+            let d = textured(mesh, ambient_only(ma), mode, textures);
+            let want = if from_base { ma * vc * srgb(c) } else { ma };
+            for img in renders(f.clone(), vec![d]) {
+                close(
+                    at(&img, 8, 8),
+                    want,
+                    1e-6,
+                    &format!("{} vertex colour, ambient_from_base = {from_base}", mode.name()),
+                );
             }
         }
     }

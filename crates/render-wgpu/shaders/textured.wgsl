@@ -122,7 +122,7 @@ fn mapped_normal(n_in: vec3<f32>, t: vec4<f32>, texel: vec3<f32>) -> vec3<f32> {
     return select(p, n, all(p == z));
 }
 
-// The untextured material of a textured draw at a point of vertex colour `tint`: m_d · tint, and
+// The untextured material of a textured Phong pixel of vertex colour `tint`: m_d · tint, and
 // m_a · tint where m_a follows the base colour (a base texture and ambient_from_base), since the
 // vertex colour scales the base colour.
 fn tex_surface(tint: vec3<f32>) -> SurfaceIn {
@@ -139,14 +139,16 @@ struct Split {
     rest: vec3<f32>,
 }
 
-fn split(t: Terms) -> Split {
+// `tint` is the vertex colour: where m_a follows the base colour, the vertex colour scales it as
+// it scales m_d (the ambient term is linear in m_a, so the term is scaled instead).
+fn split(t: Terms, tint: vec3<f32>) -> Split {
     let w = frame.shading.terms;
     let z = vec3<f32>(0.0);
     let a = select(z, t.ambient, (w & TERM_AMBIENT) != 0u);
     let d = select(z, t.diffuse, (w & TERM_DIFFUSE) != 0u);
     let s = select(z, t.specular, (w & TERM_SPECULAR) != 0u);
     let scales_ambient = has(TEX_AMBIENT_FROM_BASE);
-    return Split(d + select(z, a, scales_ambient), s + select(a, z, scales_ambient));
+    return Split(d + select(z, a * tint, scales_ambient), s + select(a, z, scales_ambient));
 }
 
 // A Gouraud or flat pixel: scaled · base.rgb + rest + m_e · emissive.rgb.
@@ -169,7 +171,7 @@ fn cs_flat_tex(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgr
     let cross_n = cross(b.world - a.world, c.world - a.world);
     let normal = select(cross_n, -cross_n, draw.mirrored != 0u);
     let centroid = (a.world + b.world + c.world) / 3.0;
-    let s = tex_surface((a.tint + b.tint + c.tint) / 3.0);
+    let s = surface((a.tint + b.tint + c.tint) / 3.0);
     let all = full_list(frame.shading);
     let front = shade_list(frame.shading, centroid, normal, false, s, all);
     var back = front;
@@ -194,16 +196,25 @@ struct FlatTexOut {
     @location(4) uv: vec4<f32>,
 }
 
-fn flat_face(o: u32) -> Split {
-    return split(Terms(flat_terms[o].xyz, flat_terms[o + 1u].xyz, flat_terms[o + 2u].xyz, vec3<f32>(0.0)));
+fn flat_face(o: u32, tint: vec3<f32>) -> Split {
+    return split(Terms(flat_terms[o].xyz, flat_terms[o + 1u].xyz, flat_terms[o + 2u].xyz, vec3<f32>(0.0)), tint);
+}
+
+// The vertex colour of vertex `i` (as `fetch` reads it, without the transforms).
+fn vertex_tint(i: u32) -> vec3<f32> {
+    let b = i * 9u;
+    return vec3<f32>(vertices[b + 6u], vertices[b + 7u], vertices[b + 8u]);
 }
 
 @vertex
 fn vs_flat_tex(@builtin(vertex_index) vi: u32) -> FlatTexOut {
     let i = indices[vi];
-    let o = (draw.flat_base + (vi / 3u) * 3u) * 2u;
-    let front = flat_face(o);
-    let back = flat_face(o + 3u);
+    let first = (vi / 3u) * 3u;
+    let o = (draw.flat_base + first) * 2u;
+    // The triangle's colour, as cs_flat_tex lit it with: the mean of its vertex colours.
+    let tint = (vertex_tint(indices[first]) + vertex_tint(indices[first + 1u]) + vertex_tint(indices[first + 2u])) / 3.0;
+    let front = flat_face(o, tint);
+    let back = flat_face(o + 3u, tint);
     return FlatTexOut(fetch(i).clip, front.scaled, front.rest, back.scaled, back.rest, uvs[i]);
 }
 
@@ -229,11 +240,11 @@ struct GouraudTexOut {
 fn vs_gouraud_tex(@builtin(vertex_index) vi: u32) -> GouraudTexOut {
     let v = fetch(vi);
     let all = full_list(frame.shading);
-    let s = tex_surface(v.tint);
-    let front = split(shade_list(frame.shading, v.world, v.normal, false, s, all));
+    let s = surface(v.tint);
+    let front = split(shade_list(frame.shading, v.world, v.normal, false, s, all), v.tint);
     var back = front;
     if frame.shading.two_sided != 0u {
-        back = split(shade_list(frame.shading, v.world, v.normal, true, s, all));
+        back = split(shade_list(frame.shading, v.world, v.normal, true, s, all), v.tint);
     }
     return GouraudTexOut(v.clip, front.scaled, front.rest, back.scaled, back.rest, uvs[vi]);
 }

@@ -408,12 +408,13 @@ fn the_texture_scales_diffuse_and_ambient_per_pixel_in_every_mode() {
             let (f, tex) = split_frame(mode, ambient_from_base, tint);
             let r = render(&mut gpu, &f);
             // Ambient 0.5 · 0.4, diffuse 0.5 · tint, specular 0.2; per pixel the texel scales the
-            // diffuse (and the ambient when m_a follows the base texture), never the specular.
+            // diffuse (and the ambient when m_a follows the base colour, which the vertex colour
+            // scales too), never the specular.
             let (ambient, diffuse, specular) = (Vec3::splat(0.2), tint * 0.5, Vec3::splat(0.2));
             check_pixels(&format!("{mode:?}, ambient from base {ambient_from_base}"), &r, TEXEL_TOLERANCE, |x, y| {
                 let texel = tex.texel(0, x / 4, y / 4).truncate();
                 match ambient_from_base {
-                    true => (ambient + diffuse) * texel + specular,
+                    true => (ambient * tint + diffuse) * texel + specular,
                     false => diffuse * texel + ambient + specular,
                 }
             });

@@ -127,11 +127,12 @@ pub(crate) fn interpolate(
 #[inline(always)]
 fn write_lit(s: &mut TileScratch, i: usize, p: &Prep, t: &TexPrep, bary: &Bary, j: usize, tx: &Texels) {
     let base = tx.base.truncate();
+    // The vertex colour scales the base colour: m_d, and m_a where it follows the base colour.
     let tint = if p.has_tint { bary.lerp(p.tint, j) } else { Vec3::ONE } * base;
     let emissive = tx.emissive.truncate();
     for k in 0..3 {
         s.tint[k][i] = tint[k];
-        s.amb[k][i] = base[k];
+        s.amb[k][i] = tint[k];
         s.emi[k][i] = emissive[k];
     }
     if let Some((texel, scale)) = tx.normal {

@@ -19,7 +19,8 @@
 //!   differences over 2×2 pixel quads, which approximate these; the two backends agree within
 //!   the parity tolerance.
 //! - **Per-pixel (Phong) shading**: m_d is multiplied by the vertex colour and the base texel's
-//!   rgb (the batch's `tint`), m_a by the base texel when `ambient_from_base` (`ambient_tint`),
+//!   rgb (the batch's `tint`), m_a by the same when `ambient_from_base` (`ambient_tint`: the
+//!   vertex colour scales the base colour, which m_a follows),
 //!   m_e by the emissive texel (`emissive_tint`). A normal map replaces N by
 //!   `normalize(T·x·s + B·y·s + N·z)`, `(x, y, z) = 2·texel − 1`, with N the interpolated unit
 //!   normal (already flipped for a two-sided back face), T the interpolated
@@ -29,7 +30,7 @@
 //!   so does a tangent parallel to N.
 //! - **Gouraud and flat shading** light vertices (faces) with the untextured material split in
 //!   two ([`split_surfaces`]): the part the base texture scales (the diffuse term, and the
-//!   ambient one when `ambient_from_base`) and the rest (specular, and ambient otherwise), both
+//!   ambient one when `ambient_from_base`, both with the vertex colour) and the rest (specular, and ambient otherwise), both
 //!   without the emissive term. Both parts are interpolated (one pair per face when flat), and
 //!   each pixel is `scaled · base.rgb + rest + m_e · emissive.rgb` (the emissive term only when
 //!   the frame's terms include it). Normal maps are ignored there.

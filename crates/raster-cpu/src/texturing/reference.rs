@@ -55,7 +55,7 @@ pub(crate) fn reference_pixel(ctx: &ShadeCtx, id: u32, px: i64, py: i64) -> [f32
     let tint = if info.has_tint { lerp(&|k| attrs[k].tint.as_dvec3()).as_vec3() } else { Vec3::ONE };
     let mut surface = info.surface.tinted(tint * base);
     if info.tex.ambient {
-        surface.ambient *= base;
+        surface.ambient *= tint * base;
     }
     surface.emissive *= emissive;
     // The normal as the equation would flip it, then mapped (see the module docs).
