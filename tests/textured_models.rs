@@ -1,0 +1,110 @@
+//! The textured models of `assets/models/` (the Khronos samples BoxTextured,
+//! TextureCoordinateTest and VertexColorTest, and the generated normal-mapped `bumpy_cube` and
+//! `texture_modes`) as `kappa render MODEL` draws them: the same picture on both backends
+//! (render-wgpu when the `wgpu` feature is on and an adapter exists; `KAPPA_REQUIRE_GPU=1` makes
+//! its absence a failure), within the parity tolerance of `crates/render-wgpu/tests/parity.rs`
+//! (99.5 % of pixels within 2/255), in all three shading modes, at 320×256. (Where a texture
+//! sits at the boundary of mip levels 0 and 1 the backends' levels of detail differ the most:
+//! llvmpipe approximates λ, and blended 0.388 where the exact weight is 0.415 in
+//! `crates/render-wgpu/tests/textures.rs`; the 64² textures of `bumpy_cube` at 200×160 agree on
+//! 99.46 %, at most 4/255 apart.) What each looks like on the CPU
+//! is the golden contact sheet `docs/models.png` (`tests/golden.rs`); here, the textures must
+//! also show: every model differs from itself rendered with its textures taken away.
+
+#![cfg(feature = "cpu")]
+
+use kappa::material::{Rendered, ShadingMode, Textures};
+use kappa::scene::Scene;
+use kappa::{BackendChoice, select_backend};
+use std::path::PathBuf;
+
+const MODELS: [&str; 5] = [
+    "khronos/BoxTextured.gltf",
+    "khronos/TextureCoordinateTest.gltf",
+    "khronos/VertexColorTest.gltf",
+    "bumpy_cube.gltf",
+    "texture_modes.glb",
+];
+
+fn load(model: &str, mode: ShadingMode) -> Scene {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/models").join(model);
+    let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    scene.set_size(320, 256);
+    scene.settings.shading = mode.into();
+    scene
+}
+
+fn cpu(scene: &mut Scene) -> Rendered {
+    let mut backend = select_backend(BackendChoice::Cpu).unwrap().backend;
+    backend.render(&scene.frame()).unwrap()
+}
+
+/// The share of pixels whose channels all lie within `tolerance`/255 of each other.
+fn share_within(a: &Rendered, b: &Rendered, tolerance: u8) -> f64 {
+    let px = a.rgba8.chunks(4).zip(b.rgba8.chunks(4));
+    let good = px.filter(|(p, q)| (0..3).all(|c| p[c].abs_diff(q[c]) <= tolerance)).count();
+    good as f64 / (a.width * a.height) as f64
+}
+
+#[test]
+fn every_textured_model_shows_its_textures() {
+    for model in MODELS {
+        let mut scene = load(model, ShadingMode::Phong);
+        scene.settings.output.extras.depth = true;
+        let textured = cpu(&mut scene);
+        let mut bare = scene.frame();
+        let n = bare.draws.iter().filter(|d| !d.textures.is_empty()).count();
+        assert!(n > 0, "{model}: no textured draw");
+        for d in &mut bare.draws {
+            d.textures = Textures::NONE;
+        }
+        let plain = select_backend(BackendChoice::Cpu).unwrap().backend.render(&bare).unwrap();
+        // Of the pixels the model covers.
+        let covered: Vec<usize> = (0..textured.depth.len()).filter(|&i| textured.depth[i] < 1.0).collect();
+        let changed = covered
+            .iter()
+            .filter(|&&i| (0..3).any(|c| textured.rgba8[4 * i + c].abs_diff(plain.rgba8[4 * i + c]) > 2))
+            .count();
+        let share = changed as f64 / covered.len().max(1) as f64;
+        println!("{model}: {:.1} % of its {} pixels change without its textures", share * 100.0, covered.len());
+        assert!(share > 0.1, "{model}: only {:.1} % of its pixels change without its textures", share * 100.0);
+    }
+}
+
+#[test]
+fn both_backends_draw_the_textured_models_alike() {
+    #[cfg(feature = "wgpu")]
+    {
+        let mut gpu = match select_backend(BackendChoice::Wgpu) {
+            Ok(gpu) => gpu.backend,
+            Err(e) => {
+                assert!(std::env::var("KAPPA_REQUIRE_GPU").as_deref() != Ok("1"), "KAPPA_REQUIRE_GPU=1 but: {e}");
+                println!("skipping: no GPU backend: {e}");
+                return;
+            }
+        };
+        for model in MODELS {
+            for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong] {
+                let mut scene = load(model, mode);
+                let frame = scene.frame();
+                let a = select_backend(BackendChoice::Cpu).unwrap().backend.render(&frame).unwrap();
+                let b = gpu.render(&frame).unwrap();
+                let share = share_within(&a, &b, 2);
+                if std::env::var_os("KAPPA_DUMP").is_some() {
+                    let name = format!("/tmp/{}-{}", model.replace('/', "_"), mode.name());
+                    kappa::save_png(&a, std::path::Path::new(&format!("{name}-cpu.png"))).unwrap();
+                    kappa::save_png(&b, std::path::Path::new(&format!("{name}-gpu.png"))).unwrap();
+                }
+                println!("{model} {}: {:.3} % of pixels within 2/255", mode.name(), share * 100.0);
+                assert!(
+                    std::env::var_os("KAPPA_DUMP").is_some() || share >= 0.995,
+                    "{model} {}: only {:.3} % within 2/255",
+                    mode.name(),
+                    share * 100.0
+                );
+            }
+        }
+    }
+    #[cfg(not(feature = "wgpu"))]
+    println!("skipping: the GPU backend is not compiled in (build with --features wgpu)");
+}
