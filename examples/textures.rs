@@ -18,7 +18,7 @@ fn checker(size: u32, cells: u32, a: [u8; 3], b: [u8; 3]) -> Arc<Texture> {
     let mut px = Vec::with_capacity((4 * size * size) as usize);
     for y in 0..size {
         for x in 0..size {
-            let c = if (x * cells / size + y * cells / size) % 2 == 0 { a } else { b };
+            let c = if (x * cells / size + y * cells / size).is_multiple_of(2) { a } else { b };
             px.extend([c[0], c[1], c[2], 255]);
         }
     }

@@ -40,6 +40,7 @@ fn cpu(scene: &mut Scene) -> Rendered {
 }
 
 /// The share of pixels whose channels all lie within `tolerance`/255 of each other.
+#[cfg(feature = "wgpu")]
 fn share_within(a: &Rendered, b: &Rendered, tolerance: u8) -> f64 {
     let px = a.rgba8.chunks(4).zip(b.rgba8.chunks(4));
     let good = px.filter(|(p, q)| (0..3).all(|c| p[c].abs_diff(q[c]) <= tolerance)).count();
