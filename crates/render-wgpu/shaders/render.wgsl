@@ -144,6 +144,23 @@ struct FlatOut {
     @location(1) @interpolate(flat) back: vec3<f32>,
 }
 
+// What flat shading lights a triangle at: its centroid, its face normal (in the mesh's own
+// winding, flipped for mirrored draws) and the mean of its vertex colours.
+struct Face {
+    centroid: vec3<f32>,
+    normal: vec3<f32>,
+    tint: vec3<f32>,
+}
+
+fn face(tri: u32) -> Face {
+    let a = fetch(indices[tri * 3u]);
+    let b = fetch(indices[tri * 3u + 1u]);
+    let c = fetch(indices[tri * 3u + 2u]);
+    let cross_n = cross(b.world - a.world, c.world - a.world);
+    let normal = select(cross_n, -cross_n, draw.mirrored != 0u);
+    return Face((a.world + b.world + c.world) / 3.0, normal, (a.tint + b.tint + c.tint) / 3.0);
+}
+
 // Lights every triangle of a flat draw once (a compute pass before the render pass).
 @compute @workgroup_size(64)
 fn cs_flat(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
@@ -151,20 +168,13 @@ fn cs_flat(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups
     if tri >= draw.triangle_count {
         return;
     }
-    // The face in the mesh's own winding; its normal is flipped for mirrored draws.
-    let a = fetch(indices[tri * 3u]);
-    let b = fetch(indices[tri * 3u + 1u]);
-    let c = fetch(indices[tri * 3u + 2u]);
-    let cross_n = cross(b.world - a.world, c.world - a.world);
-    let normal = select(cross_n, -cross_n, draw.mirrored != 0u);
-    let centroid = (a.world + b.world + c.world) / 3.0;
-    let tint = (a.tint + b.tint + c.tint) / 3.0;
+    let f = face(tri);
     // A triangle spans any number of tiles: flat lighting loops every light.
     let all = full_list(frame.shading);
-    let front = lit(centroid, normal, false, tint, all);
+    let front = lit(f.centroid, f.normal, false, f.tint, all);
     var back = front;
     if frame.shading.two_sided != 0u {
-        back = lit(centroid, normal, true, tint, all);
+        back = lit(f.centroid, f.normal, true, f.tint, all);
     }
     let o = (draw.flat_base + tri) * 2u;
     flat_write[o] = vec4<f32>(front, 0.0);

@@ -165,18 +165,13 @@ fn cs_flat_tex(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgr
     if tri >= draw.triangle_count {
         return;
     }
-    let a = fetch(indices[tri * 3u]);
-    let b = fetch(indices[tri * 3u + 1u]);
-    let c = fetch(indices[tri * 3u + 2u]);
-    let cross_n = cross(b.world - a.world, c.world - a.world);
-    let normal = select(cross_n, -cross_n, draw.mirrored != 0u);
-    let centroid = (a.world + b.world + c.world) / 3.0;
-    let s = surface((a.tint + b.tint + c.tint) / 3.0);
+    let f = face(tri);
+    let s = surface(f.tint);
     let all = full_list(frame.shading);
-    let front = shade_list(frame.shading, centroid, normal, false, s, all);
+    let front = shade_list(frame.shading, f.centroid, f.normal, false, s, all);
     var back = front;
     if frame.shading.two_sided != 0u {
-        back = shade_list(frame.shading, centroid, normal, true, s, all);
+        back = shade_list(frame.shading, f.centroid, f.normal, true, s, all);
     }
     let o = (draw.flat_base + tri * 3u) * 2u;
     flat_write[o] = vec4<f32>(front.ambient, 0.0);
@@ -218,13 +213,18 @@ fn vs_flat_tex(@builtin(vertex_index) vi: u32) -> FlatTexOut {
     return FlatTexOut(fetch(i).clip, front.scaled, front.rest, back.scaled, back.rest, uvs[i]);
 }
 
+// A flat or Gouraud pixel from its side's two parts of the lighting and its texels.
+fn split_pixel(front: Split, back: Split, uv: vec4<f32>, front_facing: bool) -> vec4<f32> {
+    let t = sample_textures(uv);
+    cut(t.base);
+    let scaled = select(back.scaled, front.scaled, front_facing);
+    let rest = select(back.rest, front.rest, front_facing);
+    return output(textured_colour(scaled, rest, t));
+}
+
 @fragment
 fn fs_flat_tex(v: FlatTexOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
-    let t = sample_textures(v.uv);
-    cut(t.base);
-    let scaled = select(v.back_scaled, v.front_scaled, front_facing);
-    let rest = select(v.back_rest, v.front_rest, front_facing);
-    return output(textured_colour(scaled, rest, t));
+    return split_pixel(Split(v.front_scaled, v.front_rest), Split(v.back_scaled, v.back_rest), v.uv, front_facing);
 }
 
 struct GouraudTexOut {
@@ -251,11 +251,7 @@ fn vs_gouraud_tex(@builtin(vertex_index) vi: u32) -> GouraudTexOut {
 
 @fragment
 fn fs_gouraud_tex(v: GouraudTexOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
-    let t = sample_textures(v.uv);
-    cut(t.base);
-    let scaled = select(v.back_scaled, v.front_scaled, front_facing);
-    let rest = select(v.back_rest, v.front_rest, front_facing);
-    return output(textured_colour(scaled, rest, t));
+    return split_pixel(Split(v.front_scaled, v.front_rest), Split(v.back_scaled, v.back_rest), v.uv, front_facing);
 }
 
 struct PhongTexOut {
