@@ -109,3 +109,71 @@ fn both_backends_draw_the_textured_models_alike() {
     #[cfg(not(feature = "wgpu"))]
     println!("skipping: the GPU backend is not compiled in (build with --features wgpu)");
 }
+
+/// A mirroring transform turns the tangent frame's handedness over: a normal-mapped quad drawn
+/// through `scale(−1, 1, 1)` under the mirrored light is the mirror image of the quad drawn
+/// straight (the map tilts both x and y, so a bitangent left unturned shows).
+#[test]
+fn a_mirrored_normal_mapped_quad_is_the_mirror_image() {
+    use kappa::glam::{Mat4, Vec2, Vec3, Vec4};
+    use kappa::lighting_math::Light;
+    use kappa::material::texture::{ColorSpace, NormalMap, Texture, TextureRef};
+    use kappa::material::{Camera, Draw, Encoding, Frame, Material, Mesh, Output};
+    use std::sync::Arc;
+    let texel = Vec3::new(0.35, -0.3, 0.887).normalize() * 0.5 + Vec3::splat(0.5);
+    let px = [(texel.x * 255.0).round() as u8, (texel.y * 255.0).round() as u8, (texel.z * 255.0).round() as u8, 255];
+    let map = NormalMap { texture: TextureRef::new(Arc::new(Texture::solid(px, ColorSpace::Linear))), scale: 1.0 };
+    // A quad wider than the view, in the z = 0 plane, facing +z.
+    let quad = Arc::new(Mesh {
+        positions: vec![
+            Vec3::new(-3.0, -3.0, 0.0),
+            Vec3::new(3.0, -3.0, 0.0),
+            Vec3::new(3.0, 3.0, 0.0),
+            Vec3::new(-3.0, 3.0, 0.0),
+        ],
+        normals: vec![Vec3::Z; 4],
+        indices: vec![0, 1, 2, 0, 2, 3],
+        uv0: Some(vec![Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0)]),
+        tangents: Some(vec![Vec4::new(1.0, 0.0, 0.0, 1.0); 4]),
+        ..Mesh::default()
+    });
+    let frame = |transform: Mat4, light_x: f32| {
+        let material = Material::new(Vec3::ZERO, Vec3::splat(0.8), Vec3::splat(0.5), Vec3::ZERO, 20.0).unwrap();
+        let mut d = Draw::new(quad.clone(), transform, material, ShadingMode::Phong);
+        d.textures = Textures { normal: Some(map.clone()), ..Textures::NONE };
+        Frame {
+            camera: Camera { eye: Vec3::new(0.0, 0.0, 2.0), target: Vec3::ZERO, ..Camera::default() },
+            output: Output { width: 64, height: 48, encoding: Encoding::Linear, ..Output::default() },
+            lights: vec![Light::point(Vec3::new(light_x, 0.7, 1.0), Vec3::ONE, 1.0)],
+            draws: vec![d],
+            ..Frame::default()
+        }
+    };
+    let straight = frame(Mat4::IDENTITY, 0.8);
+    let mirrored = frame(Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)), -0.8);
+    let check = |name: &str, a: &Rendered, b: &Rendered| {
+        let (w, h) = (a.width as usize, a.height as usize);
+        let mut worst = 0u8;
+        for y in 0..h {
+            for x in 0..w {
+                let (p, q) = (4 * (y * w + x), 4 * (y * w + (w - 1 - x)));
+                worst = worst.max((0..3).map(|c| a.rgba8[p + c].abs_diff(b.rgba8[q + c])).max().unwrap_or(0));
+            }
+        }
+        assert!(worst <= 2, "{name}: the mirrored quad is {worst}/255 off the straight one's mirror image");
+    };
+    let mut cpu = select_backend(BackendChoice::Cpu).unwrap().backend;
+    let (a, b) = (cpu.render(&straight).unwrap(), cpu.render(&mirrored).unwrap());
+    check("cpu", &a, &b);
+    #[cfg(feature = "wgpu")]
+    match select_backend(BackendChoice::Wgpu) {
+        Ok(mut gpu) => {
+            let (a, b) = (gpu.backend.render(&straight).unwrap(), gpu.backend.render(&mirrored).unwrap());
+            check("wgpu", &a, &b);
+        }
+        Err(e) => {
+            assert!(std::env::var("KAPPA_REQUIRE_GPU").as_deref() != Ok("1"), "KAPPA_REQUIRE_GPU=1 but: {e}");
+            println!("skipping the GPU backend: {e}");
+        }
+    }
+}

@@ -101,7 +101,7 @@ fn cut(base: vec4<f32>) {
     }
 }
 
-// The normal map's normal: n the interpolated normal (already turned to the lit side), t the
+// The normal map's normal: n the interpolated normal (of the front face), t the
 // interpolated tangent (xyz transformed like the positions, w the handedness), texel the map's.
 // N = normalize(T·x·s + B·y·s + N·z) with (x, y, z) = 2·texel − 1, N normalised, T made
 // orthogonal to N (Gram–Schmidt), B = sign(w) · (N × T); where the frame degenerates, N.
@@ -271,7 +271,8 @@ fn eye_tangent(vi: u32) -> vec4<f32> {
     }
     let t = tangents[vi];
     let m = mat3x3<f32>(draw.model[0].xyz, draw.model[1].xyz, draw.model[2].xyz);
-    return vec4<f32>(m * t.xyz, t.w);
+    // A mirroring model matrix turns the handedness over (as raster-cpu's world_tangent).
+    return vec4<f32>(m * t.xyz, select(t.w, -t.w, draw.mirrored != 0u));
 }
 
 @vertex
@@ -293,9 +294,11 @@ fn fs_phong_tex(v: PhongTexOut, @builtin(front_facing) front_facing: bool) -> @l
     var normal = v.normal;
     var back_facing = !front_facing;
     if has(TEX_NORMAL) {
-        // Turned to the lit side (two-sided lighting) before it is mapped; then lit as it is.
+        // Mapped as the front face's, then turned to the lit side (two-sided lighting: T, B and
+        // N all turned over); then lit as it is.
         let flip = frame.shading.two_sided != 0u && back_facing;
-        normal = mapped_normal(select(v.normal, -v.normal, flip), v.tangent, t.normal);
+        let mapped = mapped_normal(v.normal, v.tangent, t.normal);
+        normal = select(mapped, -mapped, flip);
         back_facing = false;
     }
     let terms = shade_list(frame.shading, v.world, normal, back_facing, s, tile_list(v.clip.xy));

@@ -32,7 +32,9 @@ impl TextureRef {
 }
 
 /// A tangent-space normal map: N = normalize(T·x·s + B·y·s + N·z) with (x, y, z) = 2·texel − 1,
-/// `s` the scale, and B = w · (N × T) from the mesh's tangent (xyz, w).
+/// `s` the scale, and B = w · sign(det M) · (N × T) from the mesh's tangent (xyz, w) moved to
+/// world space by the model matrix M (a mirroring M turns the handedness over). A two-sided back
+/// face is lit with the mapped normal turned over.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NormalMap {
     /// The map (a [`super::ColorSpace::Linear`] texture).

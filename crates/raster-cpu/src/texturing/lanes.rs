@@ -138,7 +138,8 @@ fn write_lit(s: &mut TileScratch, i: usize, p: &Prep, t: &TexPrep, bary: &Bary, 
     if let Some((texel, scale)) = tx.normal {
         let n = Vec3::new(s.nrm[0][i], s.nrm[1][i], s.nrm[2][i]);
         let tangent: Vec4 = bary.lerp(t.tangent, j);
-        let n = perturb(n, tangent, texel, scale);
+        // A two-sided back face's normal came flipped: mapped as the front's, then flipped.
+        let n = if t.flip { -perturb(-n, tangent, texel, scale) } else { perturb(n, tangent, texel, scale) };
         for k in 0..3 {
             s.nrm[k][i] = n[k];
         }

@@ -23,9 +23,11 @@
 //!   vertex colour scales the base colour, which m_a follows),
 //!   m_e by the emissive texel (`emissive_tint`). A normal map replaces N by
 //!   `normalize(T·x·s + B·y·s + N·z)`, `(x, y, z) = 2·texel − 1`, with N the interpolated unit
-//!   normal (already flipped for a two-sided back face), T the interpolated
-//!   [`material::Mesh::tangents`] transformed by the linear part of the model matrix (as the
-//!   positions) and made orthogonal to N (Gram–Schmidt), B = sign(w) · (N × T). A mesh without
+//!   normal, T the interpolated [`material::Mesh::tangents`] transformed by the linear part of
+//!   the model matrix (as the positions) and made orthogonal to N (Gram–Schmidt),
+//!   B = sign(w) · sign(det M) · (N × T) (a mirroring transform turns the handedness over). A
+//!   two-sided back face is lit with the mapped normal flipped (the surface seen from behind:
+//!   T, B and N all turned over, as glTF viewers do). A mesh without
 //!   tangents ignores its normal map (the scene crate generates tangents where a file has none);
 //!   so does a tangent parallel to N.
 //! - **Gouraud and flat shading** light vertices (faces) with the untextured material split in
@@ -203,6 +205,9 @@ pub(crate) struct TexPrep {
     pub tangent: [Vec4; 3],
     /// `∂w_k/∂x` and `∂w_k/∂y` of the perspective weights (`[axis][vertex]`).
     pub dw: [[f32; 3]; 2],
+    /// A two-sided back face: its (interpolated, already flipped) normal is mapped unflipped,
+    /// and the mapped normal flipped.
+    pub flip: bool,
 }
 
 /// The model-space attributes of the triangle's vertex `k` that texturing reads: its
@@ -220,10 +225,13 @@ pub(crate) fn vertex_tex(ctx: &ShadeCtx, id: u32, tri: &Tri, k: usize) -> ([Vec2
     ([uv(0), uv(1)], tangent)
 }
 
-/// A world-space tangent from a model-space one: `m` the linear part of the model matrix.
+/// A world-space tangent from a model-space one: `m` the linear part of the model matrix. A
+/// mirroring `m` turns the handedness over: `(M a) × (M b) = det M · M⁻ᵀ (a × b)`, so the
+/// bitangent `w · (N × T)` keeps following the texture only with `w · sign(det M)`.
 #[inline]
-fn world_tangent(m: &Mat3, t: Vec4) -> Vec4 {
-    (*m * t.truncate()).extend(t.w)
+pub(crate) fn world_tangent(m: &Mat3, t: Vec4) -> Vec4 {
+    let w = if m.determinant() < 0.0 { -t.w } else { t.w };
+    (*m * t.truncate()).extend(w)
 }
 
 /// Gathers [`TexPrep`] for triangle `id` (fast path), out of line (once per triangle and tile).
@@ -232,7 +240,7 @@ pub(crate) fn prep(ctx: &ShadeCtx, id: u32, tri: &Tri) -> TexPrep {
     let d = tri.draw as usize;
     let flags = ctx.infos[d].tex;
     let m = Mat3::from_mat4(ctx.draws[d].transform);
-    let mut p = TexPrep::default();
+    let mut p = TexPrep { flip: tri.back_facing && ctx.lighting.options().two_sided, ..TexPrep::default() };
     for k in 0..3 {
         let (uv, t) = vertex_tex(ctx, id, tri, k);
         p.uv[0][k] = uv[0];

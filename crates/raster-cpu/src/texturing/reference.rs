@@ -58,15 +58,14 @@ pub(crate) fn reference_pixel(ctx: &ShadeCtx, id: u32, px: i64, py: i64) -> [f32
         surface.ambient *= tint * base;
     }
     surface.emissive *= emissive;
-    // The normal as the equation would flip it, then mapped (see the module docs).
+    // The normal mapped, then flipped as the equation would flip it (see the module docs).
     let flip = tri.back_facing && ctx.lighting.options().two_sided;
-    let normal = if flip { -normal } else { normal };
     let normal = match tx.normal {
         Some((texel, scale)) => {
-            let m = Mat3::from_mat4(draw.transform).as_dmat3();
+            let m = Mat3::from_mat4(draw.transform);
             let t = |k: usize| {
-                let t = tex[k].1;
-                (m * t.truncate().as_dvec3()).extend(t.w as f64)
+                let t = super::world_tangent(&m, tex[k].1);
+                t.truncate().as_dvec3().extend(t.w as f64)
             };
             let t0 = t(0);
             let tangent: DVec4 = t0 + (t(1) - t0) * bary.b[1] + (t(2) - t0) * bary.b[2];
@@ -74,6 +73,7 @@ pub(crate) fn reference_pixel(ctx: &ShadeCtx, id: u32, px: i64, py: i64) -> [f32
         }
         None => normal,
     };
+    let normal = if flip { -normal } else { normal };
     let terms_at = ctx.lighting.shade_f64(world, normal, false, &surface);
     terms_at.sum_of(terms).as_vec3().to_array()
 }
