@@ -177,3 +177,73 @@ fn a_mirrored_normal_mapped_quad_is_the_mirror_image() {
         }
     }
 }
+
+/// A two-sided back face is lit with the mapped normal turned over (T, B and N): the back of a
+/// normal-mapped quad looks exactly like a front-facing quad in the same place whose normal,
+/// tangent and handedness are all reversed.
+#[test]
+fn the_back_of_a_two_sided_normal_mapped_quad_turns_the_whole_frame_over() {
+    use kappa::glam::{Mat4, Vec2, Vec3, Vec4};
+    use kappa::lighting_math::Light;
+    use kappa::material::texture::{ColorSpace, NormalMap, Texture, TextureRef};
+    use kappa::material::{Camera, Draw, Encoding, Frame, Material, Mesh, Output};
+    use std::sync::Arc;
+    let texel = Vec3::new(0.35, -0.3, 0.887).normalize() * 0.5 + Vec3::splat(0.5);
+    let px = [(texel.x * 255.0).round() as u8, (texel.y * 255.0).round() as u8, (texel.z * 255.0).round() as u8, 255];
+    let map = NormalMap { texture: TextureRef::new(Arc::new(Texture::solid(px, ColorSpace::Linear))), scale: 1.0 };
+    let corners = vec![
+        Vec3::new(-3.0, -3.0, 0.0),
+        Vec3::new(3.0, -3.0, 0.0),
+        Vec3::new(3.0, 3.0, 0.0),
+        Vec3::new(-3.0, 3.0, 0.0),
+    ];
+    let uvs = vec![Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0)];
+    // Facing +z (its back seen from the camera at z = −2), and its reversed twin facing −z.
+    let back = Mesh {
+        positions: corners.clone(),
+        normals: vec![Vec3::Z; 4],
+        indices: vec![0, 1, 2, 0, 2, 3],
+        uv0: Some(uvs.clone()),
+        tangents: Some(vec![Vec4::new(1.0, 0.0, 0.0, 1.0); 4]),
+        ..Mesh::default()
+    };
+    let front = Mesh {
+        normals: vec![Vec3::NEG_Z; 4],
+        indices: vec![0, 2, 1, 0, 3, 2],
+        tangents: Some(vec![Vec4::new(-1.0, 0.0, 0.0, -1.0); 4]),
+        ..back.clone()
+    };
+    let frame = |mesh: Mesh| {
+        let material = Material::new(Vec3::ZERO, Vec3::splat(0.8), Vec3::splat(0.5), Vec3::ZERO, 20.0).unwrap();
+        let mut d = Draw::new(Arc::new(mesh), Mat4::IDENTITY, material, ShadingMode::Phong);
+        d.textures = Textures { normal: Some(map.clone()), ..Textures::NONE };
+        let mut f = Frame {
+            camera: Camera { eye: Vec3::new(0.0, 0.0, -2.0), target: Vec3::ZERO, ..Camera::default() },
+            output: Output { width: 64, height: 48, encoding: Encoding::Linear, ..Output::default() },
+            lights: vec![Light::point(Vec3::new(0.8, 0.7, -1.0), Vec3::ONE, 1.0)],
+            draws: vec![d],
+            ..Frame::default()
+        };
+        f.lighting.two_sided = true;
+        f
+    };
+    let (seen_from_behind, reversed) = (frame(back), frame(front));
+    let check = |name: &str, a: &Rendered, b: &Rendered| {
+        let worst = a.rgba8.iter().zip(&b.rgba8).map(|(p, q)| p.abs_diff(*q)).max().unwrap_or(0);
+        assert!(worst <= 1, "{name}: the back face is {worst}/255 off its reversed twin");
+        assert!(a.rgba8.chunks(4).any(|p| p[0] > 20), "{name}: the quad is lit");
+    };
+    let mut cpu = select_backend(BackendChoice::Cpu).unwrap().backend;
+    check("cpu", &cpu.render(&seen_from_behind).unwrap(), &cpu.render(&reversed).unwrap());
+    #[cfg(feature = "wgpu")]
+    match select_backend(BackendChoice::Wgpu) {
+        Ok(mut gpu) => {
+            let (a, b) = (gpu.backend.render(&seen_from_behind).unwrap(), gpu.backend.render(&reversed).unwrap());
+            check("wgpu", &a, &b);
+        }
+        Err(e) => {
+            assert!(std::env::var("KAPPA_REQUIRE_GPU").as_deref() != Ok("1"), "KAPPA_REQUIRE_GPU=1 but: {e}");
+            println!("skipping the GPU backend: {e}");
+        }
+    }
+}
