@@ -157,22 +157,8 @@ impl<'a> Loader<'a> {
             }
             None => None,
         };
-        let alpha_cutoff = match m.alpha_mode() {
-            gltf::material::AlphaMode::Mask => Some(m.alpha_cutoff().unwrap_or(0.5)),
-            gltf::material::AlphaMode::Blend => {
-                notes.push(format!("materials[{index}]: alphaMode BLEND is drawn opaque (no blending)"));
-                None
-            }
-            gltf::material::AlphaMode::Opaque => None,
-        };
-        for (what, present) in [
-            ("pbrMetallicRoughness.metallicRoughnessTexture", pbr.metallic_roughness_texture().is_some()),
-            ("occlusionTexture", m.occlusion_texture().is_some()),
-        ] {
-            if present {
-                notes.push(format!("materials[{index}].{what}: not supported (ignored)"));
-            }
-        }
+        let alpha_cutoff = alpha_cutoff(m, index, notes);
+        note_unsupported(m, index, notes);
         let base_alpha = pbr.base_color_factor()[3];
         Ok(Textures { base, emissive, normal, alpha_cutoff, base_alpha, ambient_from_base: true })
     }
@@ -208,6 +194,31 @@ impl<'a> Loader<'a> {
         let texture = Arc::new(texture);
         self.images.insert((index, space), texture.clone());
         Ok(texture)
+    }
+}
+
+/// `MASK`'s cutoff (0.5 by default); `None` for `OPAQUE` and for `BLEND`, which is noted.
+fn alpha_cutoff(m: &gltf::Material, index: usize, notes: &mut Vec<String>) -> Option<f32> {
+    match m.alpha_mode() {
+        gltf::material::AlphaMode::Mask => Some(m.alpha_cutoff().unwrap_or(0.5)),
+        gltf::material::AlphaMode::Blend => {
+            notes.push(format!("materials[{index}]: alphaMode BLEND is drawn opaque (no blending)"));
+            None
+        }
+        gltf::material::AlphaMode::Opaque => None,
+    }
+}
+
+/// Notes the textures of `m` that the classic material has no place for.
+fn note_unsupported(m: &gltf::Material, index: usize, notes: &mut Vec<String>) {
+    let pbr = m.pbr_metallic_roughness();
+    for (what, present) in [
+        ("pbrMetallicRoughness.metallicRoughnessTexture", pbr.metallic_roughness_texture().is_some()),
+        ("occlusionTexture", m.occlusion_texture().is_some()),
+    ] {
+        if present {
+            notes.push(format!("materials[{index}].{what}: not supported (ignored)"));
+        }
     }
 }
 
