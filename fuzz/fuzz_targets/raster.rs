@@ -101,7 +101,7 @@ fn frame(u: &mut Unstructured) -> arbitrary::Result<Frame> {
         lighting,
         cull_back_faces: bool::arbitrary(u)?,
         lights,
-        draws: vec![Draw { mesh: Arc::new(mesh), transform, material, shading }],
+        draws: vec![Draw::new(Arc::new(mesh), transform, material, shading)],
         origin: Default::default(),
     })
 }
