@@ -3,16 +3,19 @@
 #
 # usage: benches/compare.sh [SCENE.toml ...]     (default: every assets/bench/*.toml)
 #
-# For each scene, back to back: `kappa bench SCENE --frames $FRAMES --backend cpu --stages`, then
+# For each scene, back to back: `kappa bench SCENE --frames $FRAMES --backend $BACKEND --stages`, then
 # the peer `benches/peers/mesa_gl.py SCENE --frames $FRAMES`; then prints a Markdown table of the
 # medians, their ratio and the peak memory of each process. Builds kappa in release first and
 # generates the benchmark meshes when they are missing, so it runs from a fresh checkout (the peer
 # needs libosmesa6, PyOpenGL, numpy and pillow: benches/peers/README.md).
 #
 # Environment:
+#   BACKEND  kappa's backend: cpu (raster-cpu, the default) or wgpu (render-wgpu; on a machine
+#            without a GPU that is lavapipe, llvmpipe's Vulkan driver, so both sides run llvmpipe)
 #   THREADS  threads of both renderers (RAYON_NUM_THREADS and LP_NUM_THREADS; default: every core)
 #   FRAMES   timed frames per run (default 11; each renderer also draws 3 warm-up frames)
-#   OUT      where images and logs go (default: target/bench-compare under the repository)
+#   OUT      where images and logs go (default: target/bench-compare under the repository, or
+#            target/bench-compare-wgpu for BACKEND=wgpu)
 #   PYTHON   the Python 3.11+ interpreter (default: python3)
 #   CARGO_TARGET_DIR is honoured.
 set -euo pipefail
@@ -21,7 +24,14 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 THREADS="${THREADS:-$(nproc 2>/dev/null || echo 1)}"
 FRAMES="${FRAMES:-11}"
-OUT="${OUT:-$root/target/bench-compare}"
+BACKEND="${BACKEND:-cpu}"
+case "$BACKEND" in
+    cpu) stages=(--stages) ;;
+    wgpu) stages=() ;;
+    *) echo "compare.sh: BACKEND must be cpu or wgpu, not '$BACKEND'" >&2; exit 2 ;;
+esac
+if [ "$BACKEND" = cpu ]; then suffix=""; else suffix="-$BACKEND"; fi
+OUT="${OUT:-$root/target/bench-compare$suffix}"
 PYTHON="${PYTHON:-python3}"
 export RAYON_NUM_THREADS="$THREADS" LP_NUM_THREADS="$THREADS"
 mkdir -p "$OUT"
@@ -59,7 +69,7 @@ for s in "${scenes[@]}"; do
     echo "== $name" >&2
     klog="$OUT/$name.kappa.log"
     plog="$OUT/$name.peer.log"
-    if ! "$kappa" bench "$s" --frames "$FRAMES" --backend cpu --stages >"$klog" 2>&1; then
+    if ! "$kappa" bench "$s" --frames "$FRAMES" --backend "$BACKEND" "${stages[@]}" >"$klog" 2>&1; then
         notes+=("$name: kappa failed: $(tail -n 1 "$klog")")
     fi
     if ! "$PYTHON" benches/peers/mesa_gl.py "$s" "$OUT/$name.peer.png" --frames "$FRAMES" >"$plog" 2>&1; then
@@ -67,7 +77,7 @@ for s in "${scenes[@]}"; do
     fi
     # The same frame from kappa, to check that the two drew the same picture.
     diff="n/a"
-    if "$kappa" render "$s" -o "$OUT/$name.kappa.png" --backend cpu >/dev/null 2>&1 && [ -e "$OUT/$name.peer.png" ]; then
+    if "$kappa" render "$s" -o "$OUT/$name.kappa.png" --backend "$BACKEND" >/dev/null 2>&1 && [ -e "$OUT/$name.peer.png" ]; then
         diff="$("$PYTHON" - "$OUT/$name.kappa.png" "$OUT/$name.peer.png" <<'EOF' 2>/dev/null || echo n/a
 import sys
 import numpy as np

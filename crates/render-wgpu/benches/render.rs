@@ -61,6 +61,42 @@ fn bench(c: &mut Criterion) {
     }
     group.finish();
     textured(c, &mut gpu, &mesh);
+    variants(c, &mut gpu, &mesh);
+}
+
+/// Specialised pipelines against the generic one (`Renderer::set_specialisation`), on Phong
+/// frames whose lights or material leave code unused: 8 directional lights (no position,
+/// attenuation or cone code), 8 point lights with classic attenuation (no range falloff, cone
+/// or tile-list code), and the range-lit frame of the first group with a material without
+/// specular colour.
+fn variants(c: &mut Criterion, gpu: &mut render_wgpu::Renderer, mesh: &Arc<Mesh>) {
+    let base = frame(mesh, ShadingMode::Phong, 8, 1280, 720);
+    let mut directional = base.clone();
+    directional.lights = (0..8)
+        .map(|i| {
+            let a = i as f32 * 0.785;
+            Light::directional(Vec3::new(-0.6 * a.cos(), -0.6 * a.sin(), -0.8), Vec3::ONE, 0.125)
+        })
+        .collect();
+    let mut classic = base.clone();
+    for l in &mut classic.lights {
+        *l = l.with_attenuation(Attenuation::Classic { constant: 1.0, linear: 0.1, quadratic: 0.05 });
+    }
+    let mut matte = base;
+    for d in &mut matte.draws {
+        d.material = d.material.with_specular(Vec3::ZERO).expect("material");
+    }
+    let mut group = c.benchmark_group("wgpu_render_1280x720_variants");
+    group.sample_size(10);
+    for (name, f) in [("directional", &directional), ("classic_point", &classic), ("no_specular", &matte)] {
+        for specialise in [true, false] {
+            gpu.set_specialisation(specialise);
+            let id = BenchmarkId::new(name, if specialise { "specialised" } else { "generic" });
+            group.bench_with_input(id, f, |b, f| b.iter(|| gpu.render(f).expect("render")));
+        }
+    }
+    gpu.set_specialisation(true);
+    group.finish();
 }
 
 /// The same frames with a base colour texture (256×256, trilinear) on every sphere: the cost of

@@ -10,9 +10,43 @@
 // detected from their bits, so the result does not depend on how a driver treats NaN and ∞.
 //
 // This file is concatenated in front of render.wgsl and shade.wgsl; it declares the light buffer
-// at @group(0) @binding(1). Each includer defines `fn light_index(list: LightList, i: u32) -> u32`,
+// at @group(0) @binding(1), and its first UNIFORM_LIGHT_CAPACITY lights again as a uniform
+// array at @group(0) @binding(4) (the same buffer: frames with that few lights read them there,
+// as a uniform, which a driver can load once for a whole group of pixels; lavapipe loads storage
+// per pixel). Each includer defines `fn light_index(list: LightList, i: u32) -> u32`,
 // the i-th light of a list: shade.wgsl has only full lists, render.wgsl also the per-tile lists
 // of the light-culling pass (cull.wgsl).
+
+// Pipeline specialisation (`render_wgpu::Features`): what the frame's lights and the draw's
+// material can use, as override constants. Each is true by default (the generic shader, which
+// reads everything from the buffers at run time); a pipeline built for a frame sets to false
+// what the frame does not use, so that its code is not compiled at all: no attenuation or cone
+// code for lights without them, no ambient sums where no light has ambient colour, no specular
+// code where the draw or every light has no specular colour. Light counts are never constants.
+override HAS_AMBIENT_KIND: bool = true;
+override HAS_DIRECTIONAL: bool = true;
+override HAS_POINT: bool = true;
+override HAS_SPOT: bool = true;
+override HAS_NO_FALLOFF: bool = true;
+override HAS_CLASSIC_FALLOFF: bool = true;
+override HAS_RANGE_FALLOFF: bool = true;
+override HAS_CLASSIC_CONE: bool = true;
+override HAS_SMOOTH_CONE: bool = true;
+// A light other than an ambient one has an ambient colour.
+override HAS_LIGHT_AMBIENT: bool = true;
+override HAS_DIFFUSE: bool = true;
+override HAS_SPECULAR: bool = true;
+// 0 Phong, 1 Blinn, 2 the frame's `specular_model`.
+override SPECULAR_FORM: u32 = 2u;
+// 0 local, 1 infinite, 2 the frame's `viewer`.
+override VIEWER_FORM: u32 = 2u;
+// Two-sided lighting may be on (the frame's `two_sided` says whether it is).
+override MAY_TWO_SIDED: bool = true;
+// The frame's lights fit the uniform window (at most UNIFORM_LIGHT_CAPACITY): read them there.
+override UNIFORM_LIGHTS: bool = false;
+// Per-pixel lighting may read the per-tile light lists (the frame's `tiles_x` says whether it
+// does): false where the frame was not culled, so that every pixel loops the full list.
+override MAY_TILE: bool = true;
 
 const KIND_AMBIENT: u32 = 0u;
 const KIND_DIRECTIONAL: u32 = 1u;
@@ -104,6 +138,18 @@ struct Unit {
 }
 
 @group(0) @binding(1) var<storage, read> lights: array<LightRaw>;
+// Mirrors `render_wgpu::raw::UNIFORM_LIGHT_CAPACITY`: 170 lights of 96 bytes, within WebGPU's
+// smallest uniform binding (16 KiB).
+const UNIFORM_LIGHT_CAPACITY: u32 = 170u;
+@group(0) @binding(4) var<uniform> lights_u: array<LightRaw, UNIFORM_LIGHT_CAPACITY>;
+
+// The light of index `i` (< the frame's light count).
+fn light_at(i: u32) -> LightRaw {
+    if UNIFORM_LIGHTS {
+        return lights_u[min(i, UNIFORM_LIGHT_CAPACITY - 1u)];
+    }
+    return lights[i];
+}
 
 // The lights a point sums, in ascending index order: every light of the buffer (tiled false), or
 // the `count` indices at `base` of a tile's list (render.wgsl). A tile's list leaves out only
@@ -142,7 +188,8 @@ fn robust_normalize(v: vec3<f32>) -> Unit {
     var s = v * p;
     if e == 0u {
         // Every component is zero or denormal: c·2¹²⁷ = mantissa·2⁻²², exactly.
-        let mant = vec3<f32>(bits & vec3<u32>(0x007fffffu));
+        // Below 2²³: the signed conversion (one instruction on x86) is exact.
+        let mant = vec3<f32>(vec3<i32>(bits & vec3<u32>(0x007fffffu)));
         let sign = select(vec3<f32>(1.0), vec3<f32>(-1.0), (bits >> vec3<u32>(31u)) != vec3<u32>(0u));
         s = sign * mant * 2.38418579e-7;
     }
@@ -248,30 +295,32 @@ fn pow_one_minus(u_in: f32, sigma: f32) -> f32 {
     return select(select(0.0, p, below), 1.0, sigma == 0.0);
 }
 
+// Whether a value of a run-time field is `wanted`, given which values the pipeline's constants
+// allow: false where the value cannot occur, true without reading the field where no other can.
+fn only_or(allowed: bool, others: bool, field_is_wanted: bool) -> bool {
+    return allowed && (!others || field_is_wanted);
+}
+
 fn attenuate(light: LightRaw, d: f32) -> f32 {
-    switch light.attenuation {
-        case ATT_CLASSIC: {
-            let den = light.att_a + light.att_b * d + light.att_c * d * d;
-            return 1.0 / max(den, MIN_ATTENUATION_DENOMINATOR);
-        }
-        case ATT_RANGE: {
-            let q = d * light.att_a;
-            let q2 = q * q;
-            let window = clamp(1.0 - q2 * q2, 0.0, 1.0);
-            return window / max(d * d, MIN_ATTENUATION_DENOMINATOR);
-        }
-        default: {
-            return 1.0;
-        }
+    if only_or(HAS_CLASSIC_FALLOFF, HAS_RANGE_FALLOFF || HAS_NO_FALLOFF, light.attenuation == ATT_CLASSIC) {
+        let den = light.att_a + light.att_b * d + light.att_c * d * d;
+        return 1.0 / max(den, MIN_ATTENUATION_DENOMINATOR);
     }
+    if only_or(HAS_RANGE_FALLOFF, HAS_NO_FALLOFF, light.attenuation == ATT_RANGE) {
+        let q = d * light.att_a;
+        let q2 = q * q;
+        let window = clamp(1.0 - q2 * q2, 0.0, 1.0);
+        return window / max(d * d, MIN_ATTENUATION_DENOMINATOR);
+    }
+    return 1.0;
 }
 
 fn cone(light: LightRaw, l: vec3<f32>) -> f32 {
-    if light.kind != KIND_SPOT {
+    if !only_or(HAS_SPOT, HAS_POINT, light.kind == KIND_SPOT) {
         return 1.0;
     }
     let cos_theta = -dot(l, light.direction);
-    if light.cone == CONE_SMOOTH {
+    if only_or(HAS_SMOOTH_CONE, HAS_CLASSIC_CONE, light.cone == CONE_SMOOTH) {
         let t = clamp((cos_theta - light.cone_a) * light.cone_b, 0.0, 1.0);
         return t * t;
     }
@@ -292,44 +341,52 @@ fn shade(sh: Shading, position: vec3<f32>, normal: vec3<f32>, back_facing: bool,
 fn shade_list(sh: Shading, position: vec3<f32>, normal: vec3<f32>, back_facing: bool, s: SurfaceIn, list: LightList)
     -> Terms {
     let nn = robust_normalize(normal);
-    let n = select(nn.v, -nn.v, sh.two_sided != 0u && back_facing);
+    let n = select(nn.v, -nn.v, MAY_TWO_SIDED && sh.two_sided != 0u && back_facing);
     var e = sh.eye_backward;
-    if sh.viewer == VIEWER_LOCAL {
+    let local_viewer = select(VIEWER_FORM == VIEWER_LOCAL, sh.viewer == VIEWER_LOCAL, VIEWER_FORM == 2u);
+    let positional = HAS_POINT || HAS_SPOT;
+    // As on the CPU: a material without specular colour gets no specular work at all, nor does
+    // a light without one (the term is exactly zero either way). Uniform per draw and per light.
+    let any_specular = HAS_SPECULAR && any(s.specular != vec3<f32>(0.0));
+    // The eye vector is needed for specular only.
+    if any_specular && local_viewer {
         let eu = robust_normalize(sh.eye_position - position);
         e = select(n, eu.v, eu.ok);
     }
+    let blinn = select(SPECULAR_FORM == SPECULAR_BLINN, sh.specular_model == SPECULAR_BLINN, SPECULAR_FORM == 2u);
     // The light sums Σ weight·l; the material colours are applied once at the end.
     var ambient = sh.global_ambient;
     var diffuse = vec3<f32>(0.0);
     var specular = vec3<f32>(0.0);
-    // As on the CPU: a material without specular colour gets no specular work at all, nor does
-    // a light without one (the term is exactly zero either way). Uniform per draw and per light.
-    let any_specular = any(s.specular != vec3<f32>(0.0));
     for (var i = 0u; i < list.count; i = i + 1u) {
-        let light = lights[light_index(list, i)];
-        if light.kind == KIND_AMBIENT {
+        let light = light_at(light_index(list, i));
+        if HAS_AMBIENT_KIND && light.kind == KIND_AMBIENT {
             ambient = ambient + light.ambient;
             continue;
         }
         var l = light.direction;
         var weight = 1.0;
-        if light.kind != KIND_DIRECTIONAL {
+        if only_or(positional, HAS_DIRECTIONAL, light.kind != KIND_DIRECTIONAL) {
             let offset = light.position - position;
             let lu = robust_normalize(offset);
             l = select(n, lu.v, lu.ok);
             let d = min(lu.len, F32_MAX);
             weight = select(0.0, attenuate(light, d) * cone(light, l), reachable(offset));
         }
-        ambient = ambient + light.ambient * weight;
+        if HAS_LIGHT_AMBIENT {
+            ambient = ambient + light.ambient * weight;
+        }
         let ndl = dot(n, l);
         let lit = ndl > 0.0 && nn.ok;
-        let lambert = select(0.0, ndl, lit);
-        diffuse = diffuse + light.diffuse * (weight * lambert);
+        if HAS_DIFFUSE {
+            let lambert = select(0.0, ndl, lit);
+            diffuse = diffuse + light.diffuse * (weight * lambert);
+        }
         if !any_specular || all(light.specular == vec3<f32>(0.0)) {
             continue;
         }
         var u = 1.0;
-        if sh.specular_model == SPECULAR_BLINN {
+        if blinn {
             let hu = robust_normalize(l + e);
             let nh = n - hu.v;
             u = select(1.0, dot(nh, nh) * 0.5, hu.ok);

@@ -89,7 +89,7 @@ fn light_index(list: LightList, i: u32) -> u32 {
 // the frame was culled and the tile did not overflow, else every light.
 fn tile_list(pixel: vec2<f32>) -> LightList {
     let full = full_list(frame.shading);
-    if frame.tiles_x == 0u {
+    if !MAY_TILE || frame.tiles_x == 0u {
         return full;
     }
     let t = vec2<u32>(max(pixel, vec2<f32>(0.0))) / TILE_SIZE;
@@ -173,7 +173,7 @@ fn cs_flat(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups
     let all = full_list(frame.shading);
     let front = lit(f.centroid, f.normal, false, f.tint, all);
     var back = front;
-    if frame.shading.two_sided != 0u {
+    if MAY_TWO_SIDED && frame.shading.two_sided != 0u {
         back = lit(f.centroid, f.normal, true, f.tint, all);
     }
     let o = (draw.flat_base + tri) * 2u;
@@ -206,7 +206,7 @@ fn vs_gouraud(@builtin(vertex_index) vi: u32) -> GouraudOut {
     let all = full_list(frame.shading);
     let front = lit(v.world, v.normal, false, v.tint, all);
     var back = front;
-    if frame.shading.two_sided != 0u {
+    if MAY_TWO_SIDED && frame.shading.two_sided != 0u {
         back = lit(v.world, v.normal, true, v.tint, all);
     }
     return GouraudOut(v.clip, front, back);

@@ -170,7 +170,7 @@ fn cs_flat_tex(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgr
     let all = full_list(frame.shading);
     let front = shade_list(frame.shading, f.centroid, f.normal, false, s, all);
     var back = front;
-    if frame.shading.two_sided != 0u {
+    if MAY_TWO_SIDED && frame.shading.two_sided != 0u {
         back = shade_list(frame.shading, f.centroid, f.normal, true, s, all);
     }
     let o = (draw.flat_base + tri * 3u) * 2u;
@@ -243,7 +243,7 @@ fn vs_gouraud_tex(@builtin(vertex_index) vi: u32) -> GouraudTexOut {
     let s = surface(v.tint);
     let front = split(shade_list(frame.shading, v.world, v.normal, false, s, all), v.tint);
     var back = front;
-    if frame.shading.two_sided != 0u {
+    if MAY_TWO_SIDED && frame.shading.two_sided != 0u {
         back = split(shade_list(frame.shading, v.world, v.normal, true, s, all), v.tint);
     }
     return GouraudTexOut(v.clip, front.scaled, front.rest, back.scaled, back.rest, uvs[vi]);
@@ -296,7 +296,7 @@ fn fs_phong_tex(v: PhongTexOut, @builtin(front_facing) front_facing: bool) -> @l
     if has(TEX_NORMAL) {
         // Mapped as the front face's, then turned to the lit side (two-sided lighting: T, B and
         // N all turned over); then lit as it is.
-        let flip = frame.shading.two_sided != 0u && back_facing;
+        let flip = MAY_TWO_SIDED && frame.shading.two_sided != 0u && back_facing;
         let mapped = mapped_normal(v.normal, v.tangent, t.normal);
         normal = select(mapped, -mapped, flip);
         back_facing = false;

@@ -53,6 +53,7 @@ impl ShadePass {
                 entry(1, storage(true), 0),
                 entry(2, storage(true), 0),
                 entry(3, storage(false), 0),
+                crate::layouts::uniform_lights(4, wgpu::ShaderStages::COMPUTE),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -141,9 +142,13 @@ impl Renderer {
             layout: &pass.layout,
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: self.data.lights().as_entire_binding() },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: crate::frame_data::storage_lights(&self.gpu.device, self.data.lights()),
+                },
                 wgpu::BindGroupEntry { binding: 2, resource: input.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 3, resource: output.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 4, resource: crate::frame_data::uniform_window(self.data.lights()) },
             ],
         });
         let mut encoder = device.create_command_encoder(&Default::default());

@@ -5,11 +5,13 @@ use crate::cull::TILE_STRIDE;
 use crate::layouts::{Layouts, PipelineKey};
 use crate::meshes::{MeshCache, check_storage};
 use crate::raw::{
-    DrawRaw, FrameRaw, LIGHT_RAW_SIZE, LightRaw, OutputMode, ShadingRaw, TexturesRaw, to_raw, uses_normal_map,
+    DrawRaw, FrameRaw, LIGHT_RAW_SIZE, LightRaw, OutputMode, ShadingRaw, TexturesRaw, UNIFORM_LIGHT_CAPACITY, to_raw,
+    uses_normal_map,
 };
 use crate::targets::align_up;
 use crate::texture_params::TextureParams;
 use crate::textures::{TextureCache, Variant, drawable, variant};
+use crate::variant::ShaderVariant;
 use lighting_math::Light;
 use material::{EyeSpace, Frame, ShadingMode};
 
@@ -115,6 +117,34 @@ pub(crate) fn buffer(device: &wgpu::Device, label: &str, size: u64, usage: wgpu:
     })
 }
 
+/// The light buffer, for `capacity` lights (at least the uniform window's): storage, and its
+/// start bound again as a uniform array.
+fn light_buffer(device: &wgpu::Device, capacity: u64) -> wgpu::Buffer {
+    let capacity = capacity.max(UNIFORM_LIGHT_CAPACITY);
+    buffer(device, "kappa lights", capacity * LIGHT_RAW_SIZE, wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::UNIFORM)
+}
+
+/// The light buffer's storage view (binding 1 of the frame group): the whole buffer, or as many
+/// whole lights as the device's storage binding holds (the buffer is at least the uniform
+/// window, which may exceed it; `write_lights` refuses more lights than the binding holds).
+pub(crate) fn storage_lights<'a>(device: &wgpu::Device, lights: &'a wgpu::Buffer) -> wgpu::BindingResource<'a> {
+    let max = device.limits().max_storage_buffer_binding_size / LIGHT_RAW_SIZE * LIGHT_RAW_SIZE;
+    wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+        buffer: lights,
+        offset: 0,
+        size: wgpu::BufferSize::new(lights.size().min(max)),
+    })
+}
+
+/// The light buffer's uniform window (binding 4 of the frame group).
+pub(crate) fn uniform_window(lights: &wgpu::Buffer) -> wgpu::BindingResource<'_> {
+    wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+        buffer: lights,
+        offset: 0,
+        size: wgpu::BufferSize::new(UNIFORM_LIGHT_CAPACITY * LIGHT_RAW_SIZE),
+    })
+}
+
 fn frame_group(
     device: &wgpu::Device,
     layouts: &Layouts,
@@ -122,13 +152,15 @@ fn frame_group(
     lights: &wgpu::Buffer,
     tiles: &wgpu::Buffer,
 ) -> wgpu::BindGroup {
+    let storage = storage_lights(device, lights);
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("kappa frame"),
         layout: &layouts.frame,
         entries: &[
             wgpu::BindGroupEntry { binding: 0, resource: frame.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: lights.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: storage },
             wgpu::BindGroupEntry { binding: 2, resource: tiles.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 4, resource: uniform_window(lights) },
         ],
     })
 }
@@ -155,7 +187,7 @@ impl FrameData {
             u64::from(device.limits().min_uniform_buffer_offset_alignment.max(1)),
         );
         let frame = buffer(device, "kappa frame", size_of::<FrameRaw>() as u64, wgpu::BufferUsages::UNIFORM);
-        let lights = buffer(device, "kappa lights", LIGHT_RAW_SIZE, wgpu::BufferUsages::STORAGE);
+        let lights = light_buffer(device, UNIFORM_LIGHT_CAPACITY);
         let draws = buffer(device, "kappa draws", draw_stride, wgpu::BufferUsages::UNIFORM);
         let tiles = buffer(device, "kappa light tiles", TILE_STRIDE * 4, wgpu::BufferUsages::STORAGE);
         let flat = buffer(device, "kappa flat colours", FLAT_BYTES, wgpu::BufferUsages::STORAGE);
@@ -171,7 +203,7 @@ impl FrameData {
             draw_group: draw_group(device, layouts, &draws),
             frame,
             lights,
-            light_capacity: 1,
+            light_capacity: UNIFORM_LIGHT_CAPACITY,
             tiles,
             tile_capacity: 1,
             draws,
@@ -182,7 +214,7 @@ impl FrameData {
 
     /// Writes the lights (growing their buffer when needed) and the frame uniform; `tiles_x`
     /// is the row length of this frame's tile light lists (0: none, every pixel loops every
-    /// light).
+    /// light). Returns the shader variant of what the frame's lights and options use.
     pub fn write_frame(
         &mut self,
         device: &wgpu::Device,
@@ -191,7 +223,7 @@ impl FrameData {
         frame: &Frame,
         mode: OutputMode,
         tiles_x: u32,
-    ) -> Result<(), GpuError> {
+    ) -> Result<ShaderVariant, GpuError> {
         // In eye space, as every position the shaders see (material::EyeSpace).
         let space = EyeSpace::of(&frame.camera);
         let eye_lights: Vec<Light> = frame.lights.iter().map(|l| space.light(l)).collect();
@@ -205,11 +237,12 @@ impl FrameData {
         let shading = ShadingRaw::new(&frame.lighting, &space.camera(&frame.camera).lighting_eye(), count);
         let raw = FrameRaw { shading, output_mode: mode as u32, tiles_x, pad: [0; 2] };
         queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&raw));
-        Ok(())
+        Ok(ShaderVariant::of_frame(&lights, &frame.lighting, tiles_x != 0))
     }
 
     /// Writes `lights` into the light buffer, growing it (and rebuilding the bind group) when
-    /// the count exceeds its capacity. No pipeline depends on the count.
+    /// the count exceeds its capacity. Pipelines depend on the count only through whether it
+    /// fits the uniform window ([`UNIFORM_LIGHT_CAPACITY`]).
     pub fn write_lights(
         &mut self,
         device: &wgpu::Device,
@@ -224,7 +257,7 @@ impl FrameData {
                 device.limits().max_storage_buffer_binding_size.min(device.limits().max_buffer_size) / LIGHT_RAW_SIZE,
             );
             let capacity = capacity.max(needed);
-            self.lights = buffer(device, "kappa lights", capacity * LIGHT_RAW_SIZE, wgpu::BufferUsages::STORAGE);
+            self.lights = light_buffer(device, capacity);
             self.light_capacity = capacity;
             self.frame_group = frame_group(device, layouts, &self.frame, &self.lights, &self.tiles);
         }
@@ -256,7 +289,8 @@ impl FrameData {
 
     /// Writes the per-draw uniforms (and texture uniforms) of every drawable draw (valid mesh
     /// with triangles, not cut whole by its alpha mask), uploads their meshes and textures, and
-    /// returns the draw calls in order.
+    /// returns the draw calls in order, each with the pipeline variant of `lighting` (the
+    /// frame's) for its material, or the generic one where `lighting` is `None`.
     #[allow(clippy::too_many_arguments)]
     pub fn write_draws(
         &mut self,
@@ -267,6 +301,7 @@ impl FrameData {
         textures: &mut TextureCache,
         frame: &Frame,
         format: wgpu::TextureFormat,
+        lighting: Option<ShaderVariant>,
     ) -> Result<Vec<DrawCall>, GpuError> {
         let space = EyeSpace::of(&frame.camera);
         let view_proj = space.camera(&frame.camera).view_projection(frame.output.aspect());
@@ -302,6 +337,7 @@ impl FrameData {
                 depth_only: false,
                 textured: textured.is_some(),
                 format,
+                variant: lighting.map_or(ShaderVariant::GENERIC, |v| v.for_draw(draw)),
             };
             let model = space.transform(draw.transform);
             for (part, piece) in buffers.parts.iter().enumerate() {

@@ -1,6 +1,7 @@
 //! Bind group layouts and the render pipeline cache.
 
-use crate::raw::{DrawRaw, FrameRaw, TexturesRaw};
+use crate::raw::{DrawRaw, FrameRaw, LIGHT_RAW_SIZE, TexturesRaw, UNIFORM_LIGHT_CAPACITY};
+use crate::variant::ShaderVariant;
 use material::ShadingMode;
 use std::collections::HashMap;
 use std::num::NonZeroU64;
@@ -20,12 +21,18 @@ fn entry(
     }
 }
 
+/// The light buffer's uniform window (lighting.wgsl's `lights_u`).
+pub(crate) fn uniform_lights(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
+    entry(binding, visibility, wgpu::BufferBindingType::Uniform, false, UNIFORM_LIGHT_CAPACITY * LIGHT_RAW_SIZE)
+}
+
 const READ_ONLY: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { read_only: true };
 
 /// The bind group layouts of the render pipelines.
 #[derive(Debug)]
 pub(crate) struct Layouts {
-    /// Group 0: the frame uniform, the lights and the per-tile light lists.
+    /// Group 0: the frame uniform, the lights, the per-tile light lists and the lights' uniform
+    /// window.
     pub frame: wgpu::BindGroupLayout,
     /// Group 1: the per-draw uniform (dynamic offset).
     pub draw: wgpu::BindGroupLayout,
@@ -61,6 +68,7 @@ impl Layouts {
                 entry(0, vf, wgpu::BufferBindingType::Uniform, false, size_of::<FrameRaw>() as u64),
                 entry(1, vf, READ_ONLY, false, 0),
                 entry(2, vf, READ_ONLY, false, 4),
+                uniform_lights(4, vf),
             ],
         });
         let draw = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -176,6 +184,9 @@ pub(crate) struct PipelineKey {
     /// the pipelines of render.wgsl alone.
     pub textured: bool,
     pub format: wgpu::TextureFormat,
+    /// What the lighting code of the pipeline contains (lighting.wgsl's override constants);
+    /// [`ShaderVariant::GENERIC`] for the depth pre-pass, which does not light.
+    pub variant: ShaderVariant,
 }
 
 /// The render pipelines, each built once on first use.
@@ -185,8 +196,8 @@ pub(crate) struct Pipelines {
     /// The textured variants' module, compiled when a frame first has a textured draw.
     textured_module: Option<wgpu::ShaderModule>,
     cache: HashMap<PipelineKey, wgpu::RenderPipeline>,
-    /// The compute pipelines lighting flat triangles: untextured, textured.
-    flat: [Option<wgpu::ComputePipeline>; 2],
+    /// The compute pipelines lighting flat triangles, by texturing and variant.
+    flat: HashMap<(bool, ShaderVariant), wgpu::ComputePipeline>,
     built: usize,
 }
 
@@ -196,7 +207,7 @@ pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth3
 impl Pipelines {
     pub fn new(device: &wgpu::Device) -> Pipelines {
         let module = crate::shaders::module(device, "kappa render", crate::shaders::render_source());
-        Pipelines { module, textured_module: None, cache: HashMap::new(), flat: [None, None], built: 0 }
+        Pipelines { module, textured_module: None, cache: HashMap::new(), flat: HashMap::new(), built: 0 }
     }
 
     /// The module of the textured or untextured variants.
@@ -210,26 +221,27 @@ impl Pipelines {
     }
 
     /// The compute pipeline that lights flat triangles (of textured draws: keeping their terms
-    /// apart), built on first use.
-    pub fn ensure_flat(&mut self, device: &wgpu::Device, layouts: &Layouts, textured: bool) {
-        if self.flat[usize::from(textured)].is_some() {
+    /// apart) with the lighting code of `variant`, built on first use.
+    pub fn ensure_flat(&mut self, device: &wgpu::Device, layouts: &Layouts, textured: bool, variant: ShaderVariant) {
+        if self.flat.contains_key(&(textured, variant)) {
             return;
         }
         let entry_point = if textured { "cs_flat_tex" } else { "cs_flat" };
+        let constants = variant.constants();
         let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some(entry_point),
             layout: Some(&layouts.flat_pipeline),
             module: self.module(device, textured),
             entry_point: Some(entry_point),
-            compilation_options: Default::default(),
+            compilation_options: options(&constants),
             cache: None,
         });
-        self.flat[usize::from(textured)] = Some(pipeline);
+        self.flat.insert((textured, variant), pipeline);
         self.built += 1;
     }
 
-    pub fn flat(&self, textured: bool) -> Option<&wgpu::ComputePipeline> {
-        self.flat[usize::from(textured)].as_ref()
+    pub fn flat(&self, textured: bool, variant: ShaderVariant) -> Option<&wgpu::ComputePipeline> {
+        self.flat.get(&(textured, variant))
     }
 
     /// How many pipelines were built so far.
@@ -269,6 +281,7 @@ fn build(
         (ShadingMode::Phong, true) => ("vs_phong_tex", "fs_phong_tex"),
     };
     let layout = if key.textured { &layouts.textured_pipeline } else { &layouts.pipeline };
+    let constants = key.variant.constants();
     // Phong pixels are shaded only where the pre-pass left their own depth.
     let shade_visible_only = key.mode == ShadingMode::Phong && !key.depth_only;
     let (depth_write, compare) =
@@ -279,7 +292,7 @@ fn build(
         vertex: wgpu::VertexState {
             module,
             entry_point: Some(vs),
-            compilation_options: Default::default(),
+            compilation_options: options(&constants),
             buffers: &[],
         },
         primitive: wgpu::PrimitiveState {
@@ -302,7 +315,7 @@ fn build(
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some(fs),
-            compilation_options: Default::default(),
+            compilation_options: options(&constants),
             targets: &[Some(wgpu::ColorTargetState {
                 format: key.format,
                 blend: None,
@@ -312,4 +325,9 @@ fn build(
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// The compilation options that set lighting.wgsl's override constants.
+fn options<'a>(constants: &'a [(&'a str, f64)]) -> wgpu::PipelineCompilationOptions<'a> {
+    wgpu::PipelineCompilationOptions { constants, ..Default::default() }
 }

@@ -8,9 +8,21 @@
 //!   flat, Gouraud and Phong pipelines) and `shade.wgsl` (a compute pass used to check the WGSL
 //!   lighting against lighting-math's f64 reference, see [`Renderer::shade_points`]).
 //! - Lights are a storage buffer of [`LightRaw`] read in a loop: any number of lights (up to the
-//!   device's storage-binding size), no pipeline rebuilt when the count changes. Pipelines are
-//!   cached per (shading mode, culling, mirroring, depth pre-pass, textured, target format) and
-//!   built once.
+//!   device's storage-binding size). Its first [`raw::UNIFORM_LIGHT_CAPACITY`] (170) lights are
+//!   bound a second time as a uniform array, and frames with no more lights than that read them
+//!   there (lavapipe loads a uniform once for a group of pixels, a storage value pixel by pixel:
+//!   8 point lights per pixel at 1080p went from 365 to 242 ms a frame).
+//! - Pipelines are specialised to what a frame uses ([`ShaderVariant`], override constants of
+//!   `lighting.wgsl`): code for light kinds, falloffs, cones, terms and options that no light of
+//!   the frame, or no colour of the draw's material, uses is not compiled in, so a frame of
+//!   directional lights runs no attenuation or cone code and a material without specular colour
+//!   no specular code. On a CPU driver such as lavapipe every branch costs both of its sides
+//!   (the lanes of a pixel group are masked, not skipped), so code that is not there is the
+//!   only code that costs nothing. The variants give the pixels of the generic pipeline
+//!   ([`Renderer::set_specialisation`]`(false)`), bit for bit. Pipelines are cached per (shading
+//!   mode, culling, mirroring, depth pre-pass, textured, target format, variant) and built once;
+//!   light counts and positions never pick another variant (the count only through whether it
+//!   fits the uniform window).
 //! - Vertices are pulled from storage buffers (one upload per mesh, kept while the mesh lives).
 //!   Flat triangles are lit once each, by a compute pass (`cs_flat`) before the render pass, as
 //!   raster-cpu lights them: the face normal `cross(p1 − p0, p2 − p0)` in the mesh's winding
@@ -18,10 +30,11 @@
 //!   vertex is involved. Gouraud and Phong draws are indexed, so each vertex is shaded about once.
 //! - Phong pixels are shaded once: a depth pre-pass of the Phong draws (`@invariant` positions),
 //!   then shading with the depth test "equal", like raster-cpu's resolve-then-shade tiles.
-//! - Headless renders go to an `Rgba32Float` target and a `Depth32Float` depth buffer, both read
-//!   back (rows padded to [`wgpu::COPY_BYTES_PER_ROW_ALIGNMENT`]); the 8-bit image is encoded on
-//!   the CPU by `material::Encoding`, the encoder raster-cpu uses, and [`material::Rendered`]
-//!   carries the linear colour and the depth too.
+//! - Headless renders of an RGBA8 image alone go to an 8-bit target (`Rgba8UnormSrgb` for sRGB
+//!   encoding) read back as the image, 4 bytes a pixel. When the frame's `extras` ask for the
+//!   linear colour, they go to an `Rgba32Float` target instead, read back and encoded on the
+//!   CPU by `material::Encoding` (raster-cpu's encoder); the `Depth32Float` depth buffer is read
+//!   back only when `extras` ask for it (rows padded to [`wgpu::COPY_BYTES_PER_ROW_ALIGNMENT`]).
 //! - Conventions are raster-cpu's (and the GPU's): pixel centres at half-integers, top-left fill
 //!   rule, depth 0..1 with a less test, counter-clockwise front faces (clockwise for mirrored
 //!   transforms, which so keep their front faces).
@@ -90,12 +103,14 @@ mod surface;
 mod targets;
 mod texture_params;
 mod textures;
+mod variant;
 
 pub use compute::ShadeInput;
 pub use error::GpuError;
 pub use raw::{LightRaw, to_raw};
 pub use renderer::Renderer;
 pub use surface::{Presented, WindowSurface};
+pub use variant::ShaderVariant;
 pub use wgpu;
 
 /// The renderer can move to (and be shared with) other threads, e.g. inside a backend enum.

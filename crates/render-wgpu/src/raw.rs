@@ -51,6 +51,12 @@ pub struct LightRaw {
 /// The size of one [`LightRaw`] in the light buffer, in bytes.
 pub const LIGHT_RAW_SIZE: u64 = std::mem::size_of::<LightRaw>() as u64;
 
+/// How many lights the shaders can read from the light buffer's uniform window (its first
+/// `170 × 96` bytes, bound a second time as a uniform array: within WebGPU's smallest uniform
+/// binding, 16 KiB). Frames with at most this many lights read them there
+/// ([`crate::ShaderVariant::uniform_lights`]).
+pub const UNIFORM_LIGHT_CAPACITY: u64 = 170;
+
 impl LightRaw {
     /// The shader layout of `light`, from lighting-math's own `f32` preparation
     /// ([`Light::prepared`]). A light with a zero or non-finite direction, or a non-finite

@@ -10,6 +10,7 @@ use crate::meshes::MeshCache;
 use crate::raw::OutputMode;
 use crate::targets::{Depth, LINEAR_FORMAT, Offscreen, RGBA8_FORMAT, RGBA8_SRGB_FORMAT, ReadBack};
 use crate::textures::TextureCache;
+use crate::variant::ShaderVariant;
 use glam::Vec3;
 use material::frame::linear_to_srgb;
 use material::{Encoding, Frame, Rendered, ShadingMode};
@@ -31,6 +32,9 @@ pub struct Renderer {
     /// Light culling per tile (on by default) and its pass, built on first use.
     cull_lights: bool,
     cull_pass: Option<CullPass>,
+    /// Pipelines specialised to what each frame uses (on by default), or generic.
+    specialise: bool,
+    last_variants: Vec<ShaderVariant>,
 }
 
 /// What [`Renderer::prepare`] leaves for [`Renderer::encode`].
@@ -83,6 +87,8 @@ impl Renderer {
             last_read_back: 0,
             cull_lights: true,
             cull_pass: None,
+            specialise: true,
+            last_variants: Vec::new(),
         })
     }
 
@@ -118,6 +124,23 @@ impl Renderer {
     /// loop every light.
     pub fn set_light_culling(&mut self, on: bool) {
         self.cull_lights = on;
+    }
+
+    /// Turns the specialisation of pipelines on (the default) or off. On, each draw's pipeline
+    /// is built for what its frame's lights and its material use ([`ShaderVariant::of_frame`],
+    /// [`ShaderVariant::for_draw`]): code for light kinds, falloffs, cones and terms that nothing
+    /// uses is not compiled in. Off, every draw uses [`ShaderVariant::GENERIC`], which reads all
+    /// of it at run time. Both give the same pixels; a variant is built once and kept, and only
+    /// a change of light kinds, falloffs, cones, zero colours or options picks another (never a
+    /// change of light count or position).
+    pub fn set_specialisation(&mut self, on: bool) {
+        self.specialise = on;
+    }
+
+    /// The shader variants of the last frame's draw calls, in draw order (depth pre-passes
+    /// left out).
+    pub fn last_variants(&self) -> &[ShaderVariant] {
+        &self.last_variants
     }
 
     /// How many render pipelines have been built so far (each variant once).
@@ -248,22 +271,35 @@ impl Renderer {
         let plan: Option<CullPlan> =
             if self.cull_lights && per_pixel { crate::cull::plan(frame, &device.limits()) } else { None };
         let tiles_x = plan.as_ref().map_or(0, |p| p.tiles.0);
-        self.data.write_frame(device, queue, &self.layouts, frame, mode, tiles_x)?;
+        let used = self.data.write_frame(device, queue, &self.layouts, frame, mode, tiles_x)?;
+        let lighting = self.specialise.then_some(used);
         if let Some(plan) = &plan {
             let tiles = self.data.ensure_tiles(device, &self.layouts, plan.tile_count());
             self.cull_pass.get_or_insert_with(|| CullPass::new(device)).write(device, queue, plan, tiles)?;
         }
-        let calls =
-            self.data.write_draws(device, queue, &self.layouts, &mut self.meshes, &mut self.textures, frame, format)?;
+        let calls = self.data.write_draws(
+            device,
+            queue,
+            &self.layouts,
+            &mut self.meshes,
+            &mut self.textures,
+            frame,
+            format,
+            lighting,
+        )?;
         for call in &calls {
             self.pipelines.ensure(device, &self.layouts, call.key);
             match call.key.mode {
                 ShadingMode::Phong => self.pipelines.ensure(device, &self.layouts, depth_key(call.key)),
-                ShadingMode::Flat => self.pipelines.ensure_flat(device, &self.layouts, call.key.textured),
+                ShadingMode::Flat => {
+                    self.pipelines.ensure_flat(device, &self.layouts, call.key.textured, call.key.variant)
+                }
                 ShadingMode::Gouraud => {}
             }
         }
         self.gpu.take_errors()?;
+        self.last_variants.clear();
+        self.last_variants.extend(calls.iter().map(|c| c.key.variant));
         Ok(Prepared { calls, cull_tiles: plan.map(|p| p.tiles) })
     }
 
@@ -324,10 +360,10 @@ impl Renderer {
         let mut bound = None;
         for call in flat {
             let Some(mesh) = self.meshes.get(&call.mesh).and_then(|m| m.parts.get(call.part)) else { continue };
-            let Some(pipeline) = self.pipelines.flat(call.key.textured) else { continue };
-            if bound != Some(call.key.textured) {
+            let Some(pipeline) = self.pipelines.flat(call.key.textured, call.key.variant) else { continue };
+            if bound != Some((call.key.textured, call.key.variant)) {
                 pass.set_pipeline(pipeline);
-                bound = Some(call.key.textured);
+                bound = Some((call.key.textured, call.key.variant));
             }
             pass.set_bind_group(1, &self.data.draw_group, &[call.offset]);
             pass.set_bind_group(2, &mesh.bind_group, &[]);
@@ -387,7 +423,7 @@ fn read_back(output: &material::Output) -> ReadBack {
 
 /// The depth pre-pass variant of a Phong pipeline key.
 fn depth_key(key: PipelineKey) -> PipelineKey {
-    PipelineKey { depth_only: true, ..key }
+    PipelineKey { depth_only: true, variant: ShaderVariant::GENERIC, ..key }
 }
 
 /// The camera must give a finite projection.

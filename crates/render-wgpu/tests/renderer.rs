@@ -48,25 +48,32 @@ fn pipelines_are_built_once_whatever_the_light_count() {
     let Some(mut gpu) = common::gpu("pipelines") else { return };
     let mesh = Arc::new(sphere(1.0, 24, 12));
     let mut last = None;
-    for n in [0usize, 1, 7, 300, 5000, 3] {
+    // Point lights alike but for their count: the variant (ShaderVariant) changes only where
+    // the count crosses the uniform window (170 lights), once each way.
+    let window = render_wgpu::raw::UNIFORM_LIGHT_CAPACITY as usize;
+    for (n, built) in [(1usize, 2), (7, 2), (window, 2), (window + 1, 3), (5000, 3), (3, 3), (300, 3)] {
         let r = gpu.render(&frame(64, 48, ring_of_lights(n), &mesh, ShadingMode::Phong)).expect("render");
-        // Phong: the shading pipeline and its depth pre-pass.
-        assert_eq!(gpu.pipelines_built(), 2, "{n} lights rebuilt a pipeline");
+        // Phong: the shading pipeline(s) and one depth pre-pass.
+        assert_eq!(gpu.pipelines_built(), built, "{n} lights built a pipeline");
         assert!(covered(&r) > 200);
         if let Some(prev) = last.replace(r.rgba8.clone()) {
             assert_ne!(prev, r.rgba8, "{n} lights rendered the same image as the previous count");
         }
     }
+    // No light at all: a variant without light code, also built once.
+    gpu.render(&frame(64, 48, Vec::new(), &mesh, ShadingMode::Phong)).expect("render");
+    gpu.render(&frame(64, 48, Vec::new(), &mesh, ShadingMode::Phong)).expect("render");
+    assert_eq!(gpu.pipelines_built(), 4);
     for mode in [ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Flat] {
         gpu.render(&frame(64, 48, ring_of_lights(2), &mesh, mode)).expect("render");
     }
     // Flat: its render pipeline and the compute pipeline lighting its triangles.
-    assert_eq!(gpu.pipelines_built(), 5, "one pipeline per shading mode");
+    assert_eq!(gpu.pipelines_built(), 7, "one pipeline per shading mode");
     let mut culled = frame(64, 48, ring_of_lights(2), &mesh, ShadingMode::Flat);
     culled.cull_back_faces = true;
     gpu.render(&culled).expect("render");
     gpu.render(&culled).expect("render");
-    assert_eq!(gpu.pipelines_built(), 6, "culling is a variant, built once");
+    assert_eq!(gpu.pipelines_built(), 8, "culling is a variant, built once");
 }
 
 #[test]

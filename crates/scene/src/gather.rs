@@ -185,6 +185,11 @@ fn gather_lights(world: &World, visible: &[Visible], space: &EyeSpace, notes: &m
             notes.skip(world, e, List::Invalid, || format!("invalid light in world space: {err}"));
             continue;
         }
+        if light.ambient == Vec3::ZERO && light.diffuse == Vec3::ZERO && light.specular == Vec3::ZERO {
+            // Switched off: it adds exactly zero to every term, so no backend sees it.
+            notes.skip(world, e, List::Dropped, || "every colour is zero (switched off)".into());
+            continue;
+        }
         if let (Some(range), Some(p)) = (light.range(), light.position())
             && !visible.iter().any(|v| v.bounds.distance_to(p) <= range)
         {
@@ -196,8 +201,8 @@ fn gather_lights(world: &World, visible: &[Visible], space: &EyeSpace, notes: &m
     lights
 }
 
-/// Gathers the frame: the camera, every light in world space whose range reaches a visible
-/// draw, and every draw whose world-space bounding box meets the view frustum.
+/// Gathers the frame: the camera, every light in world space that has a colour and whose range
+/// (if it has one) reaches a visible draw, and every draw whose world-space bounding box meets the view frustum.
 ///
 /// Run [`crate::propagate_transforms`] first; entities with a transform but no
 /// [`GlobalTransform`] are left out (see [`gather_frame_report`] for what was left out, and

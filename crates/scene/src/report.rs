@@ -150,7 +150,8 @@ pub struct GatherReport {
     pub auto: Vec<AutoChoice>,
     /// Draws outside the view frustum.
     pub culled_draws: Vec<Skipped>,
-    /// Lights whose range reaches no visible draw.
+    /// Lights that light nothing: switched off (every colour zero), or whose range reaches no
+    /// visible draw.
     pub dropped_lights: Vec<Skipped>,
     /// Meshes or lights that are unusable (invalid mesh, invalid light after transformation,
     /// entity on a parent cycle, empty mesh).

@@ -192,6 +192,27 @@ fn lights_whose_range_reaches_no_visible_draw_are_dropped() {
 }
 
 #[test]
+fn switched_off_lights_are_dropped() {
+    let mut w = world();
+    w.spawn((tri(),));
+    let off = |l: Light| LightSource(l.with_colors(Vec3::ZERO, Vec3::ZERO, Vec3::ZERO));
+    w.spawn((LightSource(Light::directional(Vec3::NEG_Z, Vec3::ONE, 1.0)), Name("sun".into())));
+    w.spawn((off(Light::point(Vec3::new(0.0, 0.0, 2.0), Vec3::ONE, 1.0)), Name("lamp".into())));
+    w.spawn((off(Light::spot(Vec3::new(0.0, 0.0, 2.0), Vec3::NEG_Z, Vec3::ONE, 1.0)), Name("torch".into())));
+    w.spawn((LightSource(Light::ambient(Vec3::ZERO, 1.0)), Name("dark ambient".into())));
+    // One colour is enough to keep a light.
+    let glow = Light::point(Vec3::ONE, Vec3::ONE, 1.0).with_colors(Vec3::splat(0.1), Vec3::ZERO, Vec3::ZERO);
+    w.spawn((LightSource(glow), Name("glow".into())));
+    let (frame, report) = build_frame_report(&mut w, &FrameSettings::default());
+    let dropped: Vec<&str> = report.dropped_lights.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(dropped, ["lamp", "torch", "dark ambient"]);
+    assert!(report.dropped_lights.iter().all(|s| s.reason.contains("switched off")), "{report}");
+    assert_eq!(frame.lights.len(), 2);
+    assert!(matches!(frame.lights[0].kind, LightKind::Directional { .. }));
+    assert!(matches!(frame.lights[1].kind, LightKind::Point { .. }));
+}
+
+#[test]
 fn invalid_meshes_and_lights_are_reported_not_drawn() {
     let mut w = world();
     let bad = MeshHandle::new(Mesh {
