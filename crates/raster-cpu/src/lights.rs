@@ -112,6 +112,11 @@ impl Culler {
         out.reserve_lights(n);
     }
 
+    /// Forgets what the caller's lighting holds (call when the lighting culled from changes).
+    pub fn forget(&mut self) {
+        self.valid = false;
+    }
+
     /// Makes `out` the lighting of `all` restricted to the lights that may reach the box
     /// `[lo, hi]` (facing one of the normals in `normals`, if given). Returns false when every
     /// light is kept: then `all` is to be used and `out` is left as it was.

@@ -257,8 +257,10 @@ pub(crate) fn render_frame(
     // to cull every light of this one (a thread may meet its first tile in any frame). Within
     // the frame it stays valid from tile to tile.
     for s in &mut buf.scratch {
-        let TileScratch { culler, lighting, .. } = s.get_mut().unwrap_or_else(|e| e.into_inner());
+        let TileScratch { culler, lighting, tile_culler, tile_lighting, .. } =
+            s.get_mut().unwrap_or_else(|e| e.into_inner());
         culler.reset(frame.lights.len(), lighting);
+        tile_culler.reset(frame.lights.len(), tile_lighting);
     }
     let Rendered { linear, depth, rgba8, .. } = out;
     let outs = Outs {

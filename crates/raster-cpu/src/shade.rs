@@ -326,12 +326,48 @@ pub(crate) fn sel_const_u8(dst: &mut [u8], m: &Lanes, v: u8) {
     }
 }
 
+/// From this many lights on, lights are culled against the whole tile before its blocks, so
+/// that each block tests the tile's few instead of all of them (1,000 lights: 510 tile tests
+/// and a few dozen per block, instead of 16 × 1,000 per tile at 1080p).
+const TILE_CULL_MIN: usize = 32;
+
 /// The lighting pass of the fast path: every block with per-pixel slots.
 #[inline(always)]
 pub(crate) fn light_blocks(ctx: &ShadeCtx, level: SimdLevel, s: &mut TileScratch, counts: &mut TileCounts) {
+    let tile_culled = ctx.cull_lights && ctx.lighting.lights().len() >= TILE_CULL_MIN && cull_tile(ctx, s);
     for b in 0..BLOCKS {
-        light_block(ctx, level, b, s, counts);
+        light_block(ctx, level, b, s, counts, tile_culled);
     }
+}
+
+/// Culls the frame's lights against the bounds of the tile's per-pixel positions into
+/// `s.tile_lighting`; false when every light may reach the tile (or nothing in it is lit). A
+/// light left out contributes exactly zero to every point of the tile, so to every block: the
+/// blocks' culling from the tile's lights keeps the very lights it keeps from the frame's.
+fn cull_tile(ctx: &ShadeCtx, s: &mut TileScratch) -> bool {
+    // The block culler's memory refers to the lighting it culled from, which changes here.
+    s.culler.forget();
+    let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+    for c in 0..3 {
+        let (mut l, mut h) = ([f32::INFINITY; BLOCK], [f32::NEG_INFINITY; BLOCK]);
+        for (k, p) in s.kind.chunks_exact(BLOCK).zip(s.pos[c].chunks_exact(BLOCK)) {
+            for j in 0..BLOCK {
+                let on = ((k[j] == kind::LIT) as u32).wrapping_neg();
+                let pick = |v: f32, off: f32| f32::from_bits((v.to_bits() & on) | (off.to_bits() & !on));
+                let (plo, phi) = (pick(p[j], f32::INFINITY), pick(p[j], f32::NEG_INFINITY));
+                l[j] = if plo < l[j] { plo } else { l[j] };
+                h[j] = if phi > h[j] { phi } else { h[j] };
+            }
+        }
+        for j in 0..BLOCK {
+            lo[c] = lo[c].min(l[j]);
+            hi[c] = hi[c].max(h[j]);
+        }
+    }
+    if !(lo[0] <= hi[0]) {
+        return false;
+    }
+    s.tile_culler.cull_box(ctx.lighting, Vec3::from_array(lo), Vec3::from_array(hi), &mut s.tile_lighting)
 }
 
 /// The per-pixel lanes of each row of block `b`, as bits.
@@ -348,13 +384,35 @@ fn lit_rows(kinds: &[u8; TILE_PX], b: usize) -> [u32; BLOCK] {
 }
 
 #[inline(always)]
-fn light_block(ctx: &ShadeCtx, level: SimdLevel, b: usize, s: &mut TileScratch, counts: &mut TileCounts) {
+fn light_block(
+    ctx: &ShadeCtx,
+    level: SimdLevel,
+    b: usize,
+    s: &mut TileScratch,
+    counts: &mut TileCounts,
+    tile_culled: bool,
+) {
     let rows = lit_rows(&s.kind, b);
     if rows.iter().all(|r| *r == 0) {
         return;
     }
     let base = b * BLOCK_PX;
-    let TileScratch { kind: kinds, draw, pos, nrm, tint, amb, emi, color, out, lighting: culled, culler, .. } = s;
+    let TileScratch {
+        kind: kinds,
+        draw,
+        pos,
+        nrm,
+        tint,
+        amb,
+        emi,
+        color,
+        out,
+        lighting: culled,
+        culler,
+        tile_lighting,
+        ..
+    } = s;
+    let all: &Lighting = if tile_culled { tile_lighting } else { ctx.lighting };
     // Bounds of the block's per-pixel positions and normals, for culling: per lane first
     // (vertical minima and maxima, which vectorize), then across the lanes.
     let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
@@ -386,8 +444,8 @@ fn light_block(ctx: &ShadeCtx, level: SimdLevel, b: usize, s: &mut TileScratch, 
     }
     let bounds = (Vec3::from_array(nlo), Vec3::from_array(nhi));
     let use_culled =
-        ctx.cull_lights && culler.cull(ctx.lighting, Vec3::from_array(lo), Vec3::from_array(hi), Some(bounds), culled);
-    let lighting: &Lighting = if use_culled { culled } else { ctx.lighting };
+        ctx.cull_lights && culler.cull(all, Vec3::from_array(lo), Vec3::from_array(hi), Some(bounds), culled);
+    let lighting: &Lighting = if use_culled { culled } else { all };
     let n_lights = lighting.lights().len();
     let mut r = 0;
     while r < BLOCK {

@@ -185,6 +185,10 @@ pub(crate) struct TileScratch {
     pub lighting: Lighting,
     /// Culls the frame's lights per block.
     pub culler: Culler,
+    /// The lights of the tile being shaded, when the frame has many (see `shade::light_blocks`).
+    pub tile_lighting: Lighting,
+    /// Culls the frame's lights per tile.
+    pub tile_culler: Culler,
 }
 
 impl core::fmt::Debug for TileScratch {
@@ -212,6 +216,8 @@ impl Default for TileScratch {
             tex_prep: Box::new([TexPrep::default(); PREP_CACHE]),
             lighting: Lighting::default(),
             culler: Culler::default(),
+            tile_lighting: Lighting::default(),
+            tile_culler: Culler::default(),
         }
     }
 }

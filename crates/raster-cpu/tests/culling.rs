@@ -13,8 +13,13 @@ use raster_cpu::Renderer;
 use std::sync::Arc;
 
 fn lights() -> Vec<Light> {
+    lights_n(24)
+}
+
+/// `n` lights of the four kinds below (and two directional ones).
+fn lights_n(n: usize) -> Vec<Light> {
     let mut l = Vec::new();
-    for i in 0..24 {
+    for i in 0..n {
         let a = i as f32 * 0.9;
         let p = Vec3::new(2.5 * a.cos(), 0.3 + (i % 4) as f32 * 0.7, 2.5 * a.sin());
         let c = Vec3::new(0.5 + 0.5 * a.cos(), 0.6, 0.5 + 0.5 * a.sin());
@@ -39,8 +44,18 @@ fn lights() -> Vec<Light> {
 
 #[test]
 fn culling_changes_no_pixel() {
+    check_culling(lights());
+}
+
+/// With many lights they are culled per tile first, then per block from the tile's.
+#[test]
+fn culling_per_tile_then_block_changes_no_pixel() {
+    check_culling(lights_n(120));
+}
+
+fn check_culling(lights: Vec<Light>) {
     for two_sided in [false, true] {
-        let mut frame = scene(320, 240, ShadingMode::Phong, lights());
+        let mut frame = scene(320, 240, ShadingMode::Phong, lights.clone());
         frame.lighting.two_sided = two_sided;
         frame.draws.push(Draw {
             mesh: Arc::new(shapes::uv_sphere(0.45, 20, 10)),
