@@ -37,7 +37,9 @@ export RAYON_NUM_THREADS="$THREADS" LP_NUM_THREADS="$THREADS"
 mkdir -p "$OUT"
 
 echo "building kappa (release) ..." >&2
-cargo build --release --bin kappa >&2
+features=()
+[ "$BACKEND" = wgpu ] && features=(--features wgpu)
+cargo build --release --bin kappa "${features[@]}" >&2
 # A private copy: a concurrent build in the same target directory cannot swap it mid-run.
 target="${CARGO_TARGET_DIR:-$root/target}"
 kappa="$OUT/kappa"

@@ -8,8 +8,8 @@
 //!   untextured).
 //! - Systems, plain functions over a [`hecs::World`]: [`propagate_transforms`], then
 //!   [`gather_frame`], which gathers the lights in world space and the draws inside the view
-//!   frustum into a [`material::Frame`] for any backend, dropping lights whose range reaches no
-//!   visible draw, and resolving `auto` shading ([`auto_shading`]) to the cheapest mode within
+//!   frustum into a [`material::Frame`] for any backend, dropping lights that light nothing
+//!   (switched off, every colour zero, or whose range reaches no visible draw), and resolving `auto` shading ([`auto_shading`]) to the cheapest mode within
 //!   an error bound; [`gather_frame_report`] also reports what it gathered and skipped
 //!   ([`GatherReport`]), at a cost [`gather_frame`] does not pay.
 //! - Loading: [`gltf`] (glTF 2.0, `.gltf` and `.glb`, with its textures), [`scene_file`] (the
