@@ -364,7 +364,8 @@ fn cull_tile(ctx: &ShadeCtx, s: &mut TileScratch) -> bool {
             hi[c] = hi[c].max(h[j]);
         }
     }
-    if !(lo[0] <= hi[0]) {
+    // Nothing lit: the bounds stay +∞/−∞ (NaN positions are never kept by the minima above).
+    if lo[0] > hi[0] {
         return false;
     }
     s.tile_culler.cull_box(ctx.lighting, Vec3::from_array(lo), Vec3::from_array(hi), &mut s.tile_lighting)
