@@ -10,8 +10,8 @@
 //! [`crate::raw::UNIFORM_LIGHT_CAPACITY`], read as a uniform array; more, from storage): a frame
 //! whose lights move, or whose light count changes on the same side of that bound, reuses its
 //! pipelines.
-//! [`ShaderVariant::GENERIC`] (every constant `true`, the shader's defaults) reads everything from
-//! the buffers at run time, and gives the same pixels.
+//! [`ShaderVariant::GENERIC`] (the shader's defaults: every feature compiled in, the choices read
+//! from the frame at run time, the lights read from storage) gives the same pixels.
 
 use crate::raw::LightRaw;
 use lighting_math::{LightingOptions, Specular, Viewer};
@@ -59,7 +59,8 @@ pub struct ShaderVariant {
 }
 
 impl ShaderVariant {
-    /// Everything compiled in, every choice read at run time: the shader's defaults.
+    /// Everything compiled in, every choice read at run time, the lights read from storage:
+    /// the shader's defaults.
     pub const GENERIC: ShaderVariant = ShaderVariant {
         ambient_kind: true,
         directional: true,
