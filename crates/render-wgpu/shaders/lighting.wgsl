@@ -17,12 +17,13 @@
 // the i-th light of a list: shade.wgsl has only full lists, render.wgsl also the per-tile lists
 // of the light-culling pass (cull.wgsl).
 
-// Pipeline specialisation (`render_wgpu::Features`): what the frame's lights and the draw's
-// material can use, as override constants. Each is true by default (the generic shader, which
-// reads everything from the buffers at run time); a pipeline built for a frame sets to false
-// what the frame does not use, so that its code is not compiled at all: no attenuation or cone
-// code for lights without them, no ambient sums where no light has ambient colour, no specular
-// code where the draw or every light has no specular colour. Light counts are never constants.
+// Pipeline specialisation (`render_wgpu::ShaderVariant`): what the frame's lights and the draw's
+// material can use, as override constants. The defaults give the generic shader (every feature
+// compiled in, every choice read from the frame at run time, the lights read from storage); a
+// pipeline built for a frame sets to false what the frame does not use, so that its code is not
+// compiled at all: no attenuation or cone code for lights without them, no ambient sums where no
+// light has ambient colour, no specular code where the draw or every light has no specular
+// colour. The light count is never a constant; only whether it fits the uniform window is.
 override HAS_AMBIENT_KIND: bool = true;
 override HAS_DIRECTIONAL: bool = true;
 override HAS_POINT: bool = true;

@@ -132,7 +132,8 @@ impl Renderer {
     /// uses is not compiled in. Off, every draw uses [`ShaderVariant::GENERIC`], which reads all
     /// of it at run time. Both give the same pixels; a variant is built once and kept, and only
     /// a change of light kinds, falloffs, cones, zero colours or options picks another (never a
-    /// change of light count or position).
+    /// change of light position, nor of light count except across the uniform window's
+    /// [`crate::raw::UNIFORM_LIGHT_CAPACITY`]).
     pub fn set_specialisation(&mut self, on: bool) {
         self.specialise = on;
     }
