@@ -48,6 +48,10 @@ override UNIFORM_LIGHTS: bool = false;
 // Per-pixel lighting may read the per-tile light lists (the frame's `tiles_x` says whether it
 // does): false where the frame was not culled, so that every pixel loops the full list.
 override MAY_TILE: bool = true;
+// How render.wgsl's fragment shaders write their colour: an `OutputMode` (0 raw, 1 clamp,
+// 2 sRGB-encode, 3 clamp and decode), or 4, the frame's `output_mode` (lavapipe would otherwise
+// evaluate both encodings for every pixel). Unused by the compute shaders.
+override OUTPUT_FORM: u32 = 4u;
 
 const KIND_AMBIENT: u32 = 0u;
 const KIND_DIRECTIONAL: u32 = 1u;

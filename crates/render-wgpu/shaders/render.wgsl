@@ -123,15 +123,16 @@ fn srgb_to_linear(c: f32) -> f32 {
 // The colour written to the target: raw linear (float read-back target, encoded on the CPU),
 // clamped (a linear target, or an sRGB target that encodes itself), or encoded here.
 fn output(c_in: vec3<f32>) -> vec4<f32> {
-    if frame.output_mode == OUT_RAW {
+    let mode = select(OUTPUT_FORM, frame.output_mode, OUTPUT_FORM > OUT_CLAMP_DECODE);
+    if mode == OUT_RAW {
         return vec4<f32>(c_in, 1.0);
     }
     var c = vec3<f32>(0.0);
     for (var i = 0; i < 3; i = i + 1) {
         c[i] = select(0.0, clamp(c_in[i], 0.0, 1.0), is_finite_f(c_in[i]) || c_in[i] > 0.0);
-        if frame.output_mode == OUT_SRGB {
+        if mode == OUT_SRGB {
             c[i] = srgb(c[i]);
-        } else if frame.output_mode == OUT_CLAMP_DECODE {
+        } else if mode == OUT_CLAMP_DECODE {
             c[i] = srgb_to_linear(c[i]);
         }
     }

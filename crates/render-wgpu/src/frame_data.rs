@@ -237,7 +237,7 @@ impl FrameData {
         let shading = ShadingRaw::new(&frame.lighting, &space.camera(&frame.camera).lighting_eye(), count);
         let raw = FrameRaw { shading, output_mode: mode as u32, tiles_x, pad: [0; 2] };
         queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&raw));
-        Ok(ShaderVariant::of_frame(&lights, &frame.lighting, tiles_x != 0))
+        Ok(ShaderVariant::of_frame(&lights, &frame.lighting, tiles_x != 0).writing(mode))
     }
 
     /// Writes `lights` into the light buffer, growing it (and rebuilding the bind group) when

@@ -16,7 +16,8 @@
 //!   `lighting.wgsl`): code for light kinds, falloffs, cones, terms and options that no light of
 //!   the frame, or no colour of the draw's material, uses is not compiled in, so a frame of
 //!   directional lights runs no attenuation or cone code and a material without specular colour
-//!   no specular code. On a CPU driver such as lavapipe every branch costs both of its sides
+//!   no specular code; the fragment shaders contain only the output encoding of their target
+//!   (clamp, encode or decode: [`raw::OutputMode`]). On a CPU driver such as lavapipe every branch costs both of its sides
 //!   (the lanes of a pixel group are masked, not skipped), so code that is not there is the
 //!   only code that costs nothing. The variants give the pixels of the generic pipeline
 //!   ([`Renderer::set_specialisation`]`(false)`), bit for bit. Pipelines are cached per (shading

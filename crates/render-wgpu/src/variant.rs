@@ -13,7 +13,7 @@
 //! [`ShaderVariant::GENERIC`] (the shader's defaults: every feature compiled in, the choices read
 //! from the frame at run time, the lights read from storage) gives the same pixels.
 
-use crate::raw::LightRaw;
+use crate::raw::{LightRaw, OutputMode};
 use lighting_math::{LightingOptions, Specular, Viewer};
 use material::Draw;
 
@@ -56,6 +56,9 @@ pub struct ShaderVariant {
     /// The frame's lights fit the light buffer's uniform window
     /// ([`crate::raw::UNIFORM_LIGHT_CAPACITY`]) and are read from it.
     pub uniform_lights: bool,
+    /// How the fragment shaders write their colour (clamped, encoded or decoded for the
+    /// target): `None` reads the frame's mode at run time.
+    pub output: Option<OutputMode>,
 }
 
 impl ShaderVariant {
@@ -79,6 +82,7 @@ impl ShaderVariant {
         two_sided: true,
         tiled: true,
         uniform_lights: false,
+        output: None,
     };
 
     /// Nothing compiled in (the start of [`ShaderVariant::of_frame`]'s union).
@@ -100,11 +104,13 @@ impl ShaderVariant {
         two_sided: false,
         tiled: false,
         uniform_lights: false,
+        output: None,
     };
 
     /// What a frame with `lights` (in their shader layout) and `options` uses, for a draw whose
     /// material has specular colour (see [`ShaderVariant::for_draw`]); `tiled`: whether the
-    /// frame's lights were culled per tile.
+    /// frame's lights were culled per tile. The output mode is left to the frame (`None`; see
+    /// [`ShaderVariant::writing`]).
     pub fn of_frame(lights: &[LightRaw], options: &LightingOptions, tiled: bool) -> ShaderVariant {
         let mut f = ShaderVariant::NONE;
         for l in lights {
@@ -136,6 +142,12 @@ impl ShaderVariant {
         f
     }
 
+    /// These features, writing their colour as `mode` does (only that mode's encoding is
+    /// compiled in).
+    pub fn writing(self, mode: OutputMode) -> ShaderVariant {
+        ShaderVariant { output: Some(mode), ..self }
+    }
+
     /// These features for `draw`: no specular code when its material has no specular colour.
     pub fn for_draw(self, draw: &Draw) -> ShaderVariant {
         ShaderVariant { specular: self.specular && draw.material.specular() != glam::Vec3::ZERO, ..self }
@@ -154,6 +166,8 @@ impl ShaderVariant {
             Some(Viewer::Infinite) => 1.0,
             None => 2.0,
         };
+        // Past the last mode: the frame's `output_mode`.
+        let output_form = self.output.map_or(4.0, |m| m as u32 as f64);
         vec![
             ("HAS_AMBIENT_KIND", b(self.ambient_kind)),
             ("HAS_DIRECTIONAL", b(self.directional)),
@@ -172,6 +186,7 @@ impl ShaderVariant {
             ("MAY_TWO_SIDED", b(self.two_sided)),
             ("MAY_TILE", b(self.tiled)),
             ("UNIFORM_LIGHTS", b(self.uniform_lights)),
+            ("OUTPUT_FORM", output_form),
         ]
     }
 }

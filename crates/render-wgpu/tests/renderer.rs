@@ -223,45 +223,6 @@ fn meshes_are_uploaded_once_and_dropped_with_the_mesh() {
     assert_eq!(gpu.meshes_cached(), 1, "the dropped mesh's buffers are released");
 }
 
-/// Renders into caller-owned 8-bit textures (as into a window surface) and reads them back.
-fn render_into(gpu: &mut Renderer, f: &Frame, format: wgpu::TextureFormat) -> Vec<u8> {
-    let device = gpu.device().clone();
-    let (w, h) = (f.output.width, f.output.height);
-    let texture = device.create_texture(&wgpu::TextureDescriptor {
-        label: None,
-        size: wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    let view = texture.create_view(&Default::default());
-    gpu.render_to_view(f, &view, format).expect("render_to_view");
-    let row = (w * 4).div_ceil(256) * 256;
-    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-        label: None,
-        size: u64::from(row * h),
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut enc = device.create_command_encoder(&Default::default());
-    enc.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(row), rows_per_image: None },
-        },
-        wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
-    );
-    gpu.queue().submit([enc.finish()]);
-    buffer.map_async(wgpu::MapMode::Read, .., |r| r.expect("map"));
-    device.poll(wgpu::PollType::wait_indefinitely()).expect("poll");
-    let data = buffer.get_mapped_range(..).expect("mapped");
-    data.chunks(row as usize).flat_map(|r| r[..(w * 4) as usize].to_vec()).collect()
-}
-
 #[test]
 fn render_to_view_encodes_like_the_read_back() {
     let Some(mut gpu) = common::gpu("render_to_view") else { return };
@@ -272,7 +233,7 @@ fn render_to_view_encodes_like_the_read_back() {
         f.output.encoding = encoding;
         let reference = gpu.render(&f).expect("render").rgba8;
         for format in [wgpu::TextureFormat::Rgba8Unorm, wgpu::TextureFormat::Rgba8UnormSrgb] {
-            let got = render_into(&mut gpu, &f, format);
+            let got = common::render_into(&mut gpu, &f, format);
             let worst = got.iter().zip(&reference).map(|(a, b)| a.abs_diff(*b)).max().unwrap_or(0);
             assert!(worst <= 1, "{encoding:?} into {format:?}: worst difference {worst}");
         }

@@ -163,3 +163,41 @@ fn light_counts_and_positions_build_no_new_pipeline() {
     gpu.render(&frame(vec![lamp(Vec3::X), torch(), torch()], shiny())).expect("render");
     assert_eq!(gpu.pipelines_built(), with_spot);
 }
+
+#[test]
+fn each_output_mode_compiles_only_its_encoding_and_keeps_the_pixels() {
+    use render_wgpu::raw::OutputMode;
+    use render_wgpu::wgpu::TextureFormat;
+    let Some(mut gpu) = common::gpu("each_output_mode_compiles_only_its_encoding_and_keeps_the_pixels") else {
+        return;
+    };
+    // Overbright lights, so that clamping matters.
+    let lights = vec![lamp(Vec3::new(0.0, 3.0, 2.0)), sun(), sun()];
+    let mut f = frame(lights, shiny());
+    // The float read-back target: raw colours, encoded on the CPU.
+    let generic = render(&mut gpu, &f, false);
+    assert!(gpu.last_variants().iter().all(|v| v.output.is_none()), "generic reads the frame's mode");
+    let special = render(&mut gpu, &f, true);
+    assert!(gpu.last_variants().iter().all(|v| v.output == Some(OutputMode::Raw)), "{:?}", gpu.last_variants());
+    assert_eq!(special.rgba8, generic.rgba8, "raw output");
+    // Caller-owned 8-bit targets (as a window's): each pairing of encoding and format.
+    f.output.extras = Extras::NONE;
+    for (encoding, format, mode) in [
+        (Encoding::Srgb, TextureFormat::Rgba8Unorm, OutputMode::Srgb),
+        (Encoding::Srgb, TextureFormat::Rgba8UnormSrgb, OutputMode::Clamp),
+        (Encoding::Linear, TextureFormat::Rgba8Unorm, OutputMode::Clamp),
+        (Encoding::Linear, TextureFormat::Rgba8UnormSrgb, OutputMode::ClampDecode),
+    ] {
+        f.output.encoding = encoding;
+        gpu.set_specialisation(false);
+        let generic = common::render_into(&mut gpu, &f, format);
+        assert!(gpu.last_variants().iter().all(|v| v.output.is_none()), "{mode:?}: generic");
+        gpu.set_specialisation(true);
+        let special = common::render_into(&mut gpu, &f, format);
+        assert!(gpu.last_variants().iter().all(|v| v.output == Some(mode)), "{mode:?}: {:?}", gpu.last_variants());
+        let n = special.iter().zip(&generic).filter(|(a, b)| a != b).count();
+        assert_eq!(n, 0, "{mode:?}: the specialised output changed {n} channels");
+        let saturated = special.iter().filter(|&&c| c == 255).count();
+        assert!(saturated > 100, "{mode:?}: only {saturated} saturated channels: clamping is not exercised");
+    }
+}
