@@ -51,8 +51,17 @@ enum PreparedKind<T> {
 #[derive(Clone, Copy, Debug)]
 enum PreparedAttenuation<T> {
     None,
-    Classic { kc: T, kl: T, kq: T },
-    Range { inv_range: T },
+    Classic {
+        kc: T,
+        kl: T,
+        kq: T,
+    },
+    /// `beyond_d2`: a squared distance past which the window is exactly zero (see
+    /// [`range_cull_d2`]), so a group of lanes that are all beyond it skips the light.
+    Range {
+        inv_range: T,
+        beyond_d2: T,
+    },
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -153,7 +162,7 @@ impl Prepared<f32> {
                 attenuation: match attenuation {
                     PreparedAttenuation::None => A::None,
                     PreparedAttenuation::Classic { kc, kl, kq } => A::Classic { kc, kl, kq },
-                    PreparedAttenuation::Range { inv_range } => A::Range { inv_range },
+                    PreparedAttenuation::Range { inv_range, .. } => A::Range { inv_range },
                 },
                 spot: spot.map(|c| {
                     let form = match c.form {
@@ -184,8 +193,23 @@ fn prepare_att<T: Real>(a: Attenuation) -> PreparedAttenuation<T> {
             kl: T::from_f32(linear),
             kq: T::from_f32(quadratic),
         },
-        Attenuation::Range { range } => PreparedAttenuation::Range { inv_range: T::splat(1.0 / range as f64) },
+        Attenuation::Range { range } => PreparedAttenuation::Range {
+            inv_range: T::splat(1.0 / range as f64),
+            beyond_d2: T::splat(range_cull_d2(range)),
+        },
     }
+}
+
+/// The squared distance beyond which a `range` light's window 1 − (d/range)⁴ is exactly zero
+/// in the evaluation below, in either precision: (range·(1 + 10⁻³))². Past it the computed
+/// distance exceeds range·(1 + 10⁻³)·(1 − 4ε) and q = d·(1/range) exceeds 1, so q⁴ > 1 and the
+/// window clamps to 0: the light adds exactly nothing, and skipping it changes no bit.
+/// `+∞` (never skip) where the square would leave the range in which `f32` keeps that margin.
+fn range_cull_d2(range: f32) -> f64 {
+    let r = range as f64 * (1.0 + 1e-3);
+    let d2 = r * r;
+    let tiny = f32::MIN_POSITIVE as f64 * 1024.0;
+    if d2.is_finite() && d2 >= tiny && d2 <= f32::MAX as f64 * 0.5 { d2 } else { f64::INFINITY }
 }
 
 /// Material colours in precision `T` (the diffuse may vary per lane, for vertex colours).
@@ -317,6 +341,14 @@ pub(crate) fn shade_point<S: Real, T: FromScalar<S>>(
             PreparedKind::Directional { to_light } => (lv(to_light), T::splat(1.0)),
             PreparedKind::Positional { position: lp, attenuation, spot } => {
                 let offset = lv(lp).sub(position);
+                // A ranged light that no lane of the group is within adds exactly zero to every
+                // sum (its weight is 0 and its colours finite): skipped before any other work.
+                // NaN distances fail the test, so such lanes keep the general path.
+                if let PreparedAttenuation::Range { beyond_d2, .. } = attenuation
+                    && offset.dot(offset).gt(T::lift(beyond_d2)).all()
+                {
+                    continue;
+                }
                 let (l, d, ok, common) = offset.robust_normalize_tell();
                 if common {
                     // Every lane valid, its distance far inside f32's range: reachable, no
@@ -379,7 +411,7 @@ fn attenuate<S: Real, T: FromScalar<S>>(a: PreparedAttenuation<S>, d: T) -> T {
         PreparedAttenuation::Classic { kc, kl, kq } => {
             one / (T::lift(kc) + T::lift(kl) * d + T::lift(kq) * d * d).max(floor)
         }
-        PreparedAttenuation::Range { inv_range } => {
+        PreparedAttenuation::Range { inv_range, .. } => {
             let q = d * T::lift(inv_range);
             let q2 = q * q;
             let window = (one - q2 * q2).max(T::splat(0.0)).min(one);
@@ -410,5 +442,48 @@ fn cone<S: Real, T: FromScalar<S>>(spot: Option<PreparedCone<S>>, l: V3<T>) -> T
             let t = ((cos_theta - T::lift(cos_outer)) * T::lift(inv_span)).max(zero).min(T::splat(1.0));
             t * t
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The window of a `range` light at the distance its squared offset `d2` gives, as the
+    /// equation computes it in `T`.
+    fn window_at<T: Real + FromScalar<T>>(range: f32, d2: T) -> T {
+        attenuate::<T, T>(prepare_att::<T>(Attenuation::Range { range }), d2.sqrt())
+    }
+
+    #[test]
+    fn lanes_beyond_the_cull_distance_get_exactly_zero() {
+        // Ranges over many binades, and squared offsets from just past the bound outwards: the
+        // skipped light would have added exactly zero in both precisions.
+        let mut checked = 0;
+        for e in -30..=30 {
+            for m in [1.0f32, 1.1, 1.37, 1.5, 1.99] {
+                let range = m * 2f32.powi(e);
+                let b = range_cull_d2(range);
+                assert!(b.is_finite(), "range {range}: no bound");
+                for k in 0..64 {
+                    let d2 = b * (1.0 + k as f64 * 1e-5);
+                    let (f, g) = ((d2 as f32).max(next_up(b as f32)), d2);
+                    assert_eq!(window_at::<f32>(range, f), 0.0, "f32: range {range}, d² {f}");
+                    assert_eq!(window_at::<f64>(range, g), 0.0, "f64: range {range}, d² {g}");
+                    checked += 1;
+                }
+                // And the bound is tight enough to cull: a little past the range itself reaches
+                // nothing, and the bound is within 0.3 % of the squared range.
+                assert!(b < (range as f64).powi(2) * 1.003, "range {range}: bound {b} too loose");
+            }
+        }
+        assert!(checked > 10_000);
+        // Ranges whose squared bound leaves f32 are never culled this way.
+        assert_eq!(range_cull_d2(1e30), f64::INFINITY);
+        assert_eq!(range_cull_d2(1e-25), f64::INFINITY);
+    }
+
+    fn next_up(x: f32) -> f32 {
+        f32::from_bits(x.to_bits() + 1)
     }
 }
