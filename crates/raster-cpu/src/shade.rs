@@ -334,37 +334,88 @@ const TILE_CULL_MIN: usize = 32;
 /// The lighting pass of the fast path: every block with per-pixel slots.
 #[inline(always)]
 pub(crate) fn light_blocks(ctx: &ShadeCtx, level: SimdLevel, s: &mut TileScratch, counts: &mut TileCounts) {
-    let tile_culled = ctx.cull_lights && ctx.lighting.lights().len() >= TILE_CULL_MIN && cull_tile(ctx, s);
-    for b in 0..BLOCKS {
-        light_block(ctx, level, b, s, counts, tile_culled);
+    let mut bounds = [Bounds::EMPTY; BLOCKS];
+    for (b, out) in bounds.iter_mut().enumerate() {
+        *out = block_bounds(&s.kind, &s.pos, &s.nrm, b);
+    }
+    let tile_culled = ctx.cull_lights && ctx.lighting.lights().len() >= TILE_CULL_MIN && cull_tile(ctx, &bounds, s);
+    for (b, bounds) in bounds.iter().enumerate() {
+        light_block(ctx, level, b, s, counts, tile_culled, bounds);
     }
 }
 
-/// Culls the frame's lights against the bounds of the tile's per-pixel positions into
-/// `s.tile_lighting`; false when every light may reach the tile (or nothing in it is lit). A
-/// light left out contributes exactly zero to every point of the tile, so to every block: the
-/// blocks' culling from the tile's lights keeps the very lights it keeps from the frame's.
-fn cull_tile(ctx: &ShadeCtx, s: &mut TileScratch) -> bool {
-    // The block culler's memory refers to the lighting it culled from, which changes here.
-    s.culler.forget();
-    let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+/// Component-wise bounds of a block's per-pixel positions and normals (`lo > hi`: none lit).
+#[derive(Clone, Copy)]
+struct Bounds {
+    lo: [f32; 3],
+    hi: [f32; 3],
+    nlo: [f32; 3],
+    nhi: [f32; 3],
+}
+
+impl Bounds {
+    const EMPTY: Bounds = Bounds {
+        lo: [f32::INFINITY; 3],
+        hi: [f32::NEG_INFINITY; 3],
+        nlo: [f32::INFINITY; 3],
+        nhi: [f32::NEG_INFINITY; 3],
+    };
+
+    /// Whether no point is in the bounds (NaN positions are never kept by the minima).
+    fn is_empty(&self) -> bool {
+        self.lo[0] > self.hi[0]
+    }
+}
+
+/// The bounds of block `b`'s per-pixel (lit) slots: per lane first (vertical minima and
+/// maxima, which vectorize), then across the lanes.
+#[inline(always)]
+fn block_bounds(kinds: &[u8; TILE_PX], pos: &[[f32; TILE_PX]; 3], nrm: &[[f32; TILE_PX]; 3], b: usize) -> Bounds {
+    let base = b * BLOCK_PX;
+    let mut out = Bounds::EMPTY;
     for c in 0..3 {
         let (mut l, mut h) = ([f32::INFINITY; BLOCK], [f32::NEG_INFINITY; BLOCK]);
-        for (k, p) in s.kind.chunks_exact(BLOCK).zip(s.pos[c].chunks_exact(BLOCK)) {
+        let (mut nl, mut nh) = ([f32::INFINITY; BLOCK], [f32::NEG_INFINITY; BLOCK]);
+        for r in 0..BLOCK {
+            let row = base + r * BLOCK;
+            let (k, p, n) = (&kinds[row..row + BLOCK], &pos[c][row..row + BLOCK], &nrm[c][row..row + BLOCK]);
             for j in 0..BLOCK {
+                // Off lanes take ±∞, which no minimum or maximum keeps.
                 let on = ((k[j] == kind::LIT) as u32).wrapping_neg();
                 let pick = |v: f32, off: f32| f32::from_bits((v.to_bits() & on) | (off.to_bits() & !on));
                 let (plo, phi) = (pick(p[j], f32::INFINITY), pick(p[j], f32::NEG_INFINITY));
+                let (nlo_, nhi_) = (pick(n[j], f32::INFINITY), pick(n[j], f32::NEG_INFINITY));
                 l[j] = if plo < l[j] { plo } else { l[j] };
                 h[j] = if phi > h[j] { phi } else { h[j] };
+                nl[j] = if nlo_ < nl[j] { nlo_ } else { nl[j] };
+                nh[j] = if nhi_ > nh[j] { nhi_ } else { nh[j] };
             }
         }
         for j in 0..BLOCK {
-            lo[c] = lo[c].min(l[j]);
-            hi[c] = hi[c].max(h[j]);
+            out.lo[c] = out.lo[c].min(l[j]);
+            out.hi[c] = out.hi[c].max(h[j]);
+            out.nlo[c] = out.nlo[c].min(nl[j]);
+            out.nhi[c] = out.nhi[c].max(nh[j]);
         }
     }
-    // Nothing lit: the bounds stay +∞/−∞ (NaN positions are never kept by the minima above).
+    out
+}
+
+/// Culls the frame's lights against the tile's position bounds (the union of its blocks')
+/// into `s.tile_lighting`; false when every light may reach the tile (or nothing in it is
+/// lit). A light left out contributes exactly zero to every point of the tile, so to every
+/// block: the blocks' culling from the tile's lights keeps the very lights it keeps from the
+/// frame's.
+fn cull_tile(ctx: &ShadeCtx, blocks: &[Bounds; BLOCKS], s: &mut TileScratch) -> bool {
+    // The block culler's memory refers to the lighting it culled from, which changes here.
+    s.culler.forget();
+    let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+    for b in blocks.iter().filter(|b| !b.is_empty()) {
+        for c in 0..3 {
+            lo[c] = lo[c].min(b.lo[c]);
+            hi[c] = hi[c].max(b.hi[c]);
+        }
+    }
     if lo[0] > hi[0] {
         return false;
     }
@@ -392,6 +443,7 @@ fn light_block(
     s: &mut TileScratch,
     counts: &mut TileCounts,
     tile_culled: bool,
+    bounds: &Bounds,
 ) {
     let rows = lit_rows(&s.kind, b);
     if rows.iter().all(|r| *r == 0) {
@@ -414,38 +466,9 @@ fn light_block(
         ..
     } = s;
     let all: &Lighting = if tile_culled { tile_lighting } else { ctx.lighting };
-    // Bounds of the block's per-pixel positions and normals, for culling: per lane first
-    // (vertical minima and maxima, which vectorize), then across the lanes.
-    let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-    let (mut nlo, mut nhi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
-    for c in 0..3 {
-        let (mut l, mut h) = ([f32::INFINITY; BLOCK], [f32::NEG_INFINITY; BLOCK]);
-        let (mut nl, mut nh) = ([f32::INFINITY; BLOCK], [f32::NEG_INFINITY; BLOCK]);
-        for r in 0..BLOCK {
-            let row = base + r * BLOCK;
-            let (k, p, n) = (&kinds[row..row + BLOCK], &pos[c][row..row + BLOCK], &nrm[c][row..row + BLOCK]);
-            for j in 0..BLOCK {
-                // Off lanes take ±∞, which no minimum or maximum keeps.
-                let on = ((k[j] == kind::LIT) as u32).wrapping_neg();
-                let pick = |v: f32, off: f32| f32::from_bits((v.to_bits() & on) | (off.to_bits() & !on));
-                let (plo, phi) = (pick(p[j], f32::INFINITY), pick(p[j], f32::NEG_INFINITY));
-                let (nlo_, nhi_) = (pick(n[j], f32::INFINITY), pick(n[j], f32::NEG_INFINITY));
-                l[j] = if plo < l[j] { plo } else { l[j] };
-                h[j] = if phi > h[j] { phi } else { h[j] };
-                nl[j] = if nlo_ < nl[j] { nlo_ } else { nl[j] };
-                nh[j] = if nhi_ > nh[j] { nhi_ } else { nh[j] };
-            }
-        }
-        for j in 0..BLOCK {
-            lo[c] = lo[c].min(l[j]);
-            hi[c] = hi[c].max(h[j]);
-            nlo[c] = nlo[c].min(nl[j]);
-            nhi[c] = nhi[c].max(nh[j]);
-        }
-    }
-    let bounds = (Vec3::from_array(nlo), Vec3::from_array(nhi));
-    let use_culled =
-        ctx.cull_lights && culler.cull(all, Vec3::from_array(lo), Vec3::from_array(hi), Some(bounds), culled);
+    let normals = (Vec3::from_array(bounds.nlo), Vec3::from_array(bounds.nhi));
+    let use_culled = ctx.cull_lights
+        && culler.cull(all, Vec3::from_array(bounds.lo), Vec3::from_array(bounds.hi), Some(normals), culled);
     let lighting: &Lighting = if use_culled { culled } else { all };
     let n_lights = lighting.lights().len();
     let mut r = 0;
