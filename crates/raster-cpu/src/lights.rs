@@ -19,18 +19,71 @@ const FACING_MARGIN: f64 = 1e-3;
 /// Angular margin of the cone test, radians.
 const CONE_MARGIN: f64 = 1e-3;
 
-/// True when `light` may reach a point of the box `[lo, hi]` facing one of the normals in
-/// `normals` (component-wise bounds), if given.
-fn reaches(light: &Light, lo: DVec3, hi: DVec3, normals: Option<(DVec3, DVec3)>) -> bool {
-    if let (Some(range), Some(p)) = (light.range(), light.position()) {
-        let p = p.as_dvec3();
-        let dist2 = (p.clamp(lo, hi) - p).length_squared();
-        // A small margin keeps the test conservative against rounding.
-        let r = range as f64 * (1.0 + 1e-4);
-        if dist2 > r * r {
-            return false;
+/// The range test of every light of a lighting, as arrays (one pass over plain numbers per box,
+/// where most of many lights fail it): a light with a range may reach the box only where
+/// the box's nearest point to its position is within the range (plus a small margin, which
+/// keeps the test conservative against rounding); a light without one always passes.
+#[derive(Debug, Default)]
+struct Spheres {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+    /// The squared range with its margin; +∞ for lights without a range.
+    r2: Vec<f64>,
+}
+
+impl Spheres {
+    fn fill(&mut self, lights: &[Light]) {
+        for v in [&mut self.x, &mut self.y, &mut self.z, &mut self.r2] {
+            v.clear();
+        }
+        for light in lights {
+            let (p, r2) = match (light.range(), light.position()) {
+                (Some(range), Some(p)) => {
+                    let r = range as f64 * (1.0 + 1e-4);
+                    (p.as_dvec3(), r * r)
+                }
+                _ => (DVec3::ZERO, f64::INFINITY),
+            };
+            self.x.push(p.x);
+            self.y.push(p.y);
+            self.z.push(p.z);
+            self.r2.push(r2);
         }
     }
+
+    fn len(&self) -> usize {
+        self.r2.len()
+    }
+
+    /// Bit `j` set where light `start + j` (of the `n ≤ 64` from `start`) may reach the box
+    /// `[lo, hi]`: the distance from the box's nearest point, (p.clamp(lo, hi) − p)² summed in
+    /// x, y, z order, is not above the squared range. The box's bounds are never NaN (they are
+    /// minima and maxima that skip NaN); a NaN position gives a NaN distance, which passes.
+    #[inline(always)]
+    fn within(&self, start: usize, n: usize, lo: DVec3, hi: DVec3) -> u64 {
+        let r = start..start + n;
+        let (x, y, z, r2) = (&self.x[r.clone()], &self.y[r.clone()], &self.z[r.clone()], &self.r2[r]);
+        // Compare-and-select clamping (no NaN rules needed, see above), so that the loop
+        // vectorises.
+        let d = |c: f64, lo: f64, hi: f64| {
+            let m = if c < lo { lo } else { c };
+            let q = if m > hi { hi } else { m } - c;
+            q * q
+        };
+        let mut bits = 0u64;
+        for j in 0..n {
+            let dist2 = d(x[j], lo.x, hi.x) + d(y[j], lo.y, hi.y) + d(z[j], lo.z, hi.z);
+            let beyond = dist2 > r2[j];
+            bits |= u64::from(!beyond) << j;
+        }
+        bits
+    }
+}
+
+/// The tests other than the range ([`Spheres`]): the spot cone, and (given the normals'
+/// bounds) the facing test.
+fn reaches_otherwise(light: &Light, lo: DVec3, hi: DVec3, normals: Option<(DVec3, DVec3)>) -> bool {
     if let LightKind::Spot { position, direction, cone, .. } = light.kind
         && outside_cone(position.as_dvec3(), direction.as_dvec3(), cone, lo, hi)
     {
@@ -100,6 +153,10 @@ pub(crate) struct Culler {
     last: Vec<usize>,
     /// `last` describes what the caller's lighting holds.
     valid: bool,
+    /// The range test's arrays of the lighting culled from, built at its first cull after a
+    /// [`Culler::reset`] or [`Culler::forget`].
+    spheres: Spheres,
+    spheres_valid: bool,
 }
 
 impl Culler {
@@ -107,6 +164,7 @@ impl Culler {
     /// and makes room for culling up to `n` lights without allocating.
     pub fn reset(&mut self, n: usize, out: &mut Lighting) {
         self.valid = false;
+        self.spheres_valid = false;
         self.kept.reserve(n.saturating_sub(self.kept.len()));
         self.last.reserve(n.saturating_sub(self.last.len()));
         out.reserve_lights(n);
@@ -115,11 +173,13 @@ impl Culler {
     /// Forgets what the caller's lighting holds (call when the lighting culled from changes).
     pub fn forget(&mut self) {
         self.valid = false;
+        self.spheres_valid = false;
     }
 
     /// Makes `out` the lighting of `all` restricted to the lights that may reach the box
     /// `[lo, hi]` (facing one of the normals in `normals`, if given). Returns false when every
-    /// light is kept: then `all` is to be used and `out` is left as it was.
+    /// light is kept: then `all` is to be used and `out` is left as it was. `all` must be the
+    /// lighting of the previous call unless [`Culler::reset`] or [`Culler::forget`] came between.
     pub fn cull(
         &mut self,
         all: &Lighting,
@@ -130,10 +190,20 @@ impl Culler {
     ) -> bool {
         let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
         let normals = normals.map(|(a, b)| (a.as_dvec3(), b.as_dvec3()));
+        let lights = all.lights();
+        if !self.spheres_valid || self.spheres.len() != lights.len() {
+            self.spheres.fill(lights);
+            self.spheres_valid = true;
+        }
         self.kept.clear();
-        for (i, l) in all.lights().iter().enumerate() {
-            if reaches(l, lo, hi, normals) {
-                self.kept.push(i);
+        for start in (0..lights.len()).step_by(64) {
+            let mut bits = self.spheres.within(start, (lights.len() - start).min(64), lo, hi);
+            while bits != 0 {
+                let i = start + bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                if reaches_otherwise(&lights[i], lo, hi, normals) {
+                    self.kept.push(i);
+                }
             }
         }
         if self.kept.len() == all.lights().len() {
