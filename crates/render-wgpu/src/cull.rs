@@ -79,10 +79,57 @@ fn sphere(light: &Light, view: &glam::DMat4) -> [f32; 4] {
     [c.x as f32, c.y as f32, c.z as f32, r as f32]
 }
 
-/// The culling pass `frame` needs: none when it has no light to cull, or when its tile lists
-/// would not fit in one storage buffer binding (every pixel then loops the full list).
+/// The world-space box around every vertex of the frame's Phong draws (the only ones whose
+/// pixels read the tile lists); `None` when there is no such vertex or a corner is not finite.
+fn phong_bounds(frame: &Frame) -> Option<(DVec3, DVec3)> {
+    let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+    for d in frame.draws.iter().filter(|d| d.shading == material::ShadingMode::Phong) {
+        let (mut mlo, mut mhi) = (glam::Vec3::INFINITY, glam::Vec3::NEG_INFINITY);
+        for p in &d.mesh.positions {
+            mlo = mlo.min(*p);
+            mhi = mhi.max(*p);
+        }
+        if mlo.cmpgt(mhi).any() {
+            continue;
+        }
+        let m = d.transform.as_dmat4();
+        for k in 0..8 {
+            let pick = |bit: usize, a: f32, b: f32| f64::from(if k & bit == 0 { a } else { b });
+            let c = DVec3::new(pick(1, mlo.x, mhi.x), pick(2, mlo.y, mhi.y), pick(4, mlo.z, mhi.z));
+            let w = m.transform_point3(c);
+            lo = lo.min(w);
+            hi = hi.max(w);
+        }
+    }
+    (lo.is_finite() && hi.is_finite() && lo.cmple(hi).all()).then_some((lo, hi))
+}
+
+/// Whether every light that culling could leave out reaches all of `[lo, hi]` (each corner of
+/// the box within its range, and so the whole box): then every tile with a Phong pixel would
+/// keep every light, and culling would only cost.
+fn culling_keeps_every_light(frame: &Frame, (lo, hi): (DVec3, DVec3)) -> bool {
+    frame.lights.iter().all(|l| {
+        let (Some(range), Some(p)) = (l.range(), l.position()) else { return true };
+        let (p, r) = (p.as_dvec3(), f64::from(range));
+        (0..8).all(|k| {
+            let c = DVec3::new(
+                if k & 1 == 0 { lo.x } else { hi.x },
+                if k & 2 == 0 { lo.y } else { hi.y },
+                if k & 4 == 0 { lo.z } else { hi.z },
+            );
+            c.distance(p) < r
+        })
+    })
+}
+
+/// The culling pass `frame` needs: none when it has no light to cull, when every light it
+/// could cull reaches every Phong vertex's box, or when its tile lists would not fit in one
+/// storage buffer binding (every pixel then loops the full list).
 pub(crate) fn plan(frame: &Frame, limits: &wgpu::Limits) -> Option<CullPlan> {
     if !frame.lights.iter().any(|l| l.range().is_some()) {
+        return None;
+    }
+    if phong_bounds(frame).is_none_or(|b| culling_keeps_every_light(frame, b)) {
         return None;
     }
     let space = EyeSpace::of(&frame.camera);
@@ -211,5 +258,50 @@ impl CullPass {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, group, &[]);
         pass.dispatch_workgroups(tiles.0, tiles.1, 1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{Mat4, Vec3};
+    use lighting_math::Attenuation;
+    use material::{Camera, Draw, Material, ShadingMode};
+    use std::sync::Arc;
+
+    /// A 10 × 10 floor (Phong) under `lights`.
+    fn frame(lights: Vec<Light>) -> Frame {
+        let floor = material::shapes::plane(10.0, 4);
+        Frame {
+            camera: Camera { eye: Vec3::new(0.0, 6.0, 8.0), target: Vec3::ZERO, ..Camera::default() },
+            lights,
+            draws: vec![Draw::new(Arc::new(floor), Mat4::IDENTITY, Material::default(), ShadingMode::Phong)],
+            ..Frame::default()
+        }
+    }
+
+    fn lamp(at: Vec3, range: f32) -> Light {
+        Light::point(at, Vec3::ONE, 1.0).with_attenuation(Attenuation::Range { range })
+    }
+
+    #[test]
+    fn frames_whose_lights_reach_every_phong_vertex_are_not_culled() {
+        let limits = wgpu::Limits::default();
+        // Lights whose ranges hold the whole floor: culling could leave none out.
+        let wide = frame(vec![lamp(Vec3::new(0.0, 1.0, 0.0), 100.0), lamp(Vec3::new(4.0, 1.0, 4.0), 50.0)]);
+        assert!(plan(&wide, &limits).is_none());
+        // One that reaches only part of it: culled, every light in the plan.
+        let short = frame(vec![lamp(Vec3::new(0.0, 1.0, 0.0), 100.0), lamp(Vec3::new(4.0, 1.0, 4.0), 2.0)]);
+        let p = plan(&short, &limits).expect("a plan");
+        assert_eq!(p.spheres.len(), 2);
+        // A range just short of the farthest corner (√(9² + 1² + 9²) ≈ 12.77 from (4, 1, 4)).
+        let almost = frame(vec![lamp(Vec3::new(4.0, 1.0, 4.0), 12.7)]);
+        assert!(plan(&almost, &limits).is_some());
+        let enough = frame(vec![lamp(Vec3::new(4.0, 1.0, 4.0), 12.8)]);
+        assert!(plan(&enough, &limits).is_none());
+        // No Phong draw: nothing reads the lists.
+        let mut gouraud = short;
+        gouraud.draws[0].shading = ShadingMode::Gouraud;
+        assert!(plan(&gouraud, &limits).is_none());
     }
 }
