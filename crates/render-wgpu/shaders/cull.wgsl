@@ -6,7 +6,10 @@
 // Only ranged point and spot lights (`Attenuation::Range`, exactly zero beyond the range) are
 // tested: each is a view-space sphere (prepared on the CPU, its radius already widened by a
 // margin), tested against the tile's sub-frustum (its four side planes, widened by a pixel on
-// every side, and the near and far planes). The test is conservative: a light can be kept where
+// every side) cut to the depths of the tile's Phong pixels: the pass runs after the depth
+// pre-pass, whose depths (of the Phong draws, the only ones that read the lists) give each
+// tile the nearest and farthest view distance it shades, widened by a margin for rounding. A
+// tile without such a pixel gets an empty list. The test is conservative: a light can be kept where
 // it reaches no pixel, never left out where it reaches one. Every other light (ambient,
 // directional, unranged) comes with a negative radius and is in every tile's list.
 //
@@ -24,7 +27,9 @@ struct CullU {
     tiles_x: u32,
     tiles_y: u32,
     light_count: u32,
-    pad0: u32,
+    // Relative widening of the view distances read back from the depths; negative: no depth
+    // bounds (the near and far planes instead).
+    depth_margin: f32,
     // The output size in pixels.
     size: vec2<f32>,
     // The projection's x and y scales (clip.x = p00·x, clip.y = p11·y, clip.w = −z).
@@ -32,16 +37,22 @@ struct CullU {
     p11: f32,
     near: f32,
     far: f32,
-    pad1: f32,
-    pad2: f32,
+    // View distance t = −z from a depth d: t = depth_b / (d + depth_a) (glam's perspective_rh).
+    depth_a: f32,
+    depth_b: f32,
 }
 
 @group(0) @binding(0) var<uniform> params: CullU;
 // Per light: the view-space centre and the widened radius; a negative radius: never culled.
 @group(0) @binding(1) var<storage, read> spheres: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read_write> tile_lights: array<u32>;
+// The depth pre-pass's depths (1 where no Phong pixel is).
+@group(0) @binding(3) var depth: texture_depth_2d;
+var<workgroup> depth_lo: atomic<u32>;
+var<workgroup> depth_hi: atomic<u32>;
 
-var<workgroup> keep: array<u32, 64>;
+// The current batch's kept lights, one bit per thread.
+var<workgroup> marks: array<atomic<u32>, 2>;
 
 // The sphere lies wholly on the negative side of the plane through the eye with normal `n`.
 // NaN never culls.
@@ -49,8 +60,9 @@ fn outside(n: vec3<f32>, c: vec3<f32>, r: f32) -> bool {
     return dot(n, c) < -r * length(n);
 }
 
-// Whether the sphere `s` may touch the view-space frustum of the pixels [lo, hi].
-fn touches(s: vec4<f32>, lo: vec2<f32>, hi: vec2<f32>) -> bool {
+// Whether the sphere `s` may touch the view-space frustum of the pixels [lo, hi] between the
+// view distances `t`.
+fn touches(s: vec4<f32>, lo: vec2<f32>, hi: vec2<f32>, t: vec2<f32>) -> bool {
     if !(s.w >= 0.0) {
         return true;
     }
@@ -66,7 +78,53 @@ fn touches(s: vec4<f32>, lo: vec2<f32>, hi: vec2<f32>) -> bool {
         || outside(vec3<f32>(0.0, params.p11, y_bottom), c, r) || outside(vec3<f32>(0.0, -params.p11, -y_top), c, r) {
         return false;
     }
-    return !(-c.z + r < params.near || -c.z - r > params.far);
+    return !(-c.z + r < t.x || -c.z - r > t.y);
+}
+
+// The view distance of depth `d`.
+fn distance_of(d: f32) -> f32 {
+    return params.depth_b / (d + params.depth_a);
+}
+
+// The least and greatest depth below 1 among the tile's pixels (each thread reads 4 of them),
+// as view distances widened by the margin; an empty range where the tile has none.
+fn tile_distances(tile: vec2<u32>, tid: u32) -> vec2<f32> {
+    if tid == 0u {
+        atomicStore(&depth_lo, 0x7f800000u);
+        atomicStore(&depth_hi, 0u);
+    }
+    workgroupBarrier();
+    let size = textureDimensions(depth);
+    let y = min(tile.y * TILE_SIZE + tid / 4u, size.y - 1u);
+    // This thread's 4 pixels first (clamped into the image: a repeated pixel changes no bound),
+    // then one atomic each for the workgroup. Depths are in [0, 1]: their bits order as they do.
+    var lo = 0x7f800000u;
+    var hi = 0u;
+    for (var k = 0u; k < 4u; k = k + 1u) {
+        let x = min(tile.x * TILE_SIZE + (tid % 4u) * 4u + k, size.x - 1u);
+        let d = textureLoad(depth, vec2<u32>(x, y), 0);
+        let b = bitcast<u32>(max(d, 0.0));
+        lo = select(lo, min(lo, b), d < 1.0);
+        hi = select(hi, max(hi, b), d < 1.0);
+    }
+    if lo <= hi {
+        atomicMin(&depth_lo, lo);
+        atomicMax(&depth_hi, hi);
+    }
+    workgroupBarrier();
+    let lo_bits = atomicLoad(&depth_lo);
+    let hi_bits = atomicLoad(&depth_hi);
+    if params.depth_margin < 0.0 {
+        return vec2<f32>(params.near, params.far);
+    }
+    if lo_bits > hi_bits {
+        // Nothing to shade: every sphere lies outside (an empty list).
+        return vec2<f32>(3.4e38, -3.4e38);
+    }
+    let m = params.depth_margin;
+    let t_lo = distance_of(bitcast<f32>(lo_bits)) * (1.0 - m);
+    let t_hi = distance_of(bitcast<f32>(hi_bits)) * (1.0 + m);
+    return vec2<f32>(max(t_lo, params.near * (1.0 - m)), select(params.far, t_hi, t_hi < params.far));
 }
 
 @compute @workgroup_size(64)
@@ -76,22 +134,33 @@ fn cs_cull(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index
     // The tile's pixels, a pixel wider on every side.
     let lo = vec2<f32>(f32(wg.x * TILE_SIZE), f32(wg.y * TILE_SIZE)) - vec2<f32>(1.0);
     let hi = lo + vec2<f32>(f32(TILE_SIZE + 2u));
-    // Thread 0 appends each batch of GROUP lights in order; its count is the one that matters.
+    let t = tile_distances(wg.xy, tid);
+    // Each batch of GROUP lights: every thread tests one and marks it in a 64-bit mask; each
+    // kept light's slot is the count so far plus the marks below its own, so the list keeps the
+    // lights' order, and every thread writes at most one entry (no thread appends serially).
     var count = 0u;
     for (var first = 0u; first < params.light_count; first = first + GROUP) {
-        let i = first + tid;
-        keep[tid] = select(0u, 1u, i < params.light_count && touches(spheres[i], lo, hi));
-        workgroupBarrier();
-        if tid == 0u {
-            for (var k = 0u; k < GROUP; k = k + 1u) {
-                if keep[k] != 0u {
-                    if count < TILE_MAX {
-                        tile_lights[base + 1u + count] = first + k;
-                    }
-                    count = count + 1u;
-                }
-            }
+        if tid < 2u {
+            atomicStore(&marks[tid], 0u);
         }
+        workgroupBarrier();
+        let i = first + tid;
+        let kept = i < params.light_count && touches(spheres[i], lo, hi, t);
+        if kept {
+            atomicOr(&marks[tid / 32u], 1u << (tid % 32u));
+        }
+        workgroupBarrier();
+        let m0 = atomicLoad(&marks[0]);
+        let m1 = atomicLoad(&marks[1]);
+        // The marks of the threads below this one (shift amounts are taken modulo 32).
+        let below_low = countOneBits(m0 & ((1u << tid) - 1u));
+        let below_high = countOneBits(m0) + countOneBits(m1 & ((1u << (tid - 32u)) - 1u));
+        let slot = count + select(below_low, below_high, tid >= 32u);
+        if kept && slot < TILE_MAX {
+            tile_lights[base + 1u + slot] = i;
+        }
+        count = count + countOneBits(m0) + countOneBits(m1);
+        // Every thread has read the marks before the next batch clears them.
         workgroupBarrier();
     }
     if tid == 0u {

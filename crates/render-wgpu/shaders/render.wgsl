@@ -85,13 +85,17 @@ fn light_index(list: LightList, i: u32) -> u32 {
     return i;
 }
 
-// The lights of the tile holding the pixel at `pixel` (framebuffer coordinates): its list when
-// the frame was culled and the tile did not overflow, else every light.
-fn tile_list(pixel: vec2<f32>) -> LightList {
+// The lights of the tile holding the fragment at `clip` (framebuffer coordinates and depth):
+// its list when the frame was culled and the tile did not overflow, else every light. The lists
+// are culled within the depths the pre-pass left in the tile, which hold every shaded fragment
+// but one at depth 1 (the far plane: the pre-pass's "less" test leaves no trace of it, while
+// the shading pass's "equal" test passes it against the cleared depth): that loops every light.
+fn tile_list(clip: vec4<f32>) -> LightList {
     let full = full_list(frame.shading);
-    if !MAY_TILE || frame.tiles_x == 0u {
+    if !MAY_TILE || frame.tiles_x == 0u || !(clip.z < 1.0) {
         return full;
     }
+    let pixel = clip.xy;
     let t = vec2<u32>(max(pixel, vec2<f32>(0.0))) / TILE_SIZE;
     let base = (t.y * frame.tiles_x + min(t.x, frame.tiles_x - 1u)) * TILE_STRIDE;
     if base + TILE_STRIDE > arrayLength(&tile_lights) {
@@ -234,7 +238,7 @@ fn vs_phong(@builtin(vertex_index) vi: u32) -> PhongOut {
 @fragment
 fn fs_phong(v: PhongOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
     // Per pixel: only the lights of the pixel's tile (the culling pass's list).
-    return output(lit(v.world, v.normal, !front_facing, v.tint, tile_list(v.clip.xy)));
+    return output(lit(v.world, v.normal, !front_facing, v.tint, tile_list(v.clip)));
 }
 
 // The depth pre-pass of Phong draws: the same clip position as vs_phong (@invariant), so that

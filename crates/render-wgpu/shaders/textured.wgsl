@@ -301,7 +301,7 @@ fn fs_phong_tex(v: PhongTexOut, @builtin(front_facing) front_facing: bool) -> @l
         normal = select(mapped, -mapped, flip);
         back_facing = false;
     }
-    let terms = shade_list(frame.shading, v.world, normal, back_facing, s, tile_list(v.clip.xy));
+    let terms = shade_list(frame.shading, v.world, normal, back_facing, s, tile_list(v.clip));
     return output(sum_terms(terms, frame.shading.terms));
 }
 

@@ -1,10 +1,13 @@
-//! Light culling per screen tile: the compute pass (`cull.wgsl`) that writes, before the render
-//! pass, each 16×16-pixel tile's list of the lights that may reach it, so that a Phong pixel sums
-//! only its tile's lights (raster-cpu culls per block the same way).
+//! Light culling per screen tile: the compute pass (`cull.wgsl`) that writes, between the depth
+//! pre-pass and the shading pass, each 16×16-pixel tile's list of the lights that may reach it,
+//! so that a Phong pixel sums only its tile's lights (raster-cpu culls per block the same way).
 //!
 //! Only ranged point and spot lights (`Attenuation::Range`, whose contribution is exactly zero
 //! beyond the range) are ever left out; they are tested as view-space spheres, widened by a
-//! margin, against each tile's sub-frustum. Ambient, directional and unranged lights, and any
+//! margin, against each tile's sub-frustum cut to the view distances of the depths the pre-pass
+//! left in the tile (widened by [`depth_to_distance`]'s margin; a tile without a Phong pixel gets
+//! an empty list). A frame whose cullable lights all reach the whole box of its Phong vertices
+//! gets no culling pass at all. Ambient, directional and unranged lights, and any
 //! light with a non-finite position, range or colour, are in every tile's list. The lists keep
 //! the lights' order, so a pixel sums the same non-zero terms in the same order as with the full
 //! list, and culling changes no pixel. A tile with more than [`TILE_MAX`] lights falls back to
@@ -38,13 +41,14 @@ pub(crate) struct CullRaw {
     tiles_x: u32,
     tiles_y: u32,
     light_count: u32,
-    pad0: u32,
+    depth_margin: f32,
     size: [f32; 2],
     p00: f32,
     p11: f32,
     near: f32,
     far: f32,
-    pad1: [f32; 2],
+    depth_a: f32,
+    depth_b: f32,
 }
 
 /// What one frame's culling pass needs.
@@ -154,6 +158,7 @@ pub(crate) fn plan(frame: &Frame, limits: &wgpu::Limits) -> Option<CullPlan> {
         return None;
     }
     let proj = camera.projection(frame.output.aspect());
+    let (depth_a, depth_b, depth_margin) = depth_to_distance(camera.near, camera.far);
     let raw = CullRaw {
         tiles_x: tiles.0,
         tiles_y: tiles.1,
@@ -163,9 +168,26 @@ pub(crate) fn plan(frame: &Frame, limits: &wgpu::Limits) -> Option<CullPlan> {
         p11: proj.y_axis.y,
         near: camera.near,
         far: camera.far,
-        ..CullRaw::default()
+        depth_a,
+        depth_b,
+        depth_margin,
     };
     Some(CullPlan { tiles, raw, spheres })
+}
+
+/// How cull.wgsl turns a depth d of glam's `perspective_rh` (0 at `near`, 1 at `far`) back into
+/// a view distance, t = b / (d + a), and the relative margin that keeps the result
+/// conservative: d is stored and the formula evaluated in f32, where d + a loses up to a few
+/// ulps of |a| ≈ 1 against |d + a| ≥ near/(far − near), so the distance is off by up to a few
+/// 2⁻²⁴·far/near: the margin allows 16 of them, plus 10⁻³ for the pixel's own rounding. Where that would exceed a
+/// quarter, the margin is −1: no depth bounds, the near and far planes instead.
+fn depth_to_distance(near: f32, far: f32) -> (f32, f32, f32) {
+    let (n, f) = (f64::from(near), f64::from(far));
+    let a = f / (n - f);
+    let b = n * f / (n - f);
+    let margin = 1e-3 + 16.0 * f64::from(f32::EPSILON) * 0.5 * (f / n);
+    let usable = n > 0.0 && f > n && a.is_finite() && b.is_finite() && margin < 0.25;
+    if usable { (a as f32, b as f32, margin as f32) } else { (0.0, 0.0, -1.0) }
 }
 
 /// The culling pipeline and its buffers, built on the first frame that culls.
@@ -176,7 +198,6 @@ pub(crate) struct CullPass {
     params: wgpu::Buffer,
     spheres: wgpu::Buffer,
     sphere_capacity: u64,
-    group: Option<wgpu::BindGroup>,
 }
 
 fn entry(binding: u32, ty: wgpu::BufferBindingType, min: u64) -> wgpu::BindGroupLayoutEntry {
@@ -197,6 +218,16 @@ impl CullPass {
                 entry(0, wgpu::BufferBindingType::Uniform, size_of::<CullRaw>() as u64),
                 entry(1, storage(true), 16),
                 entry(2, storage(false), 4),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: wgpu::ShaderStages::COMPUTE,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Depth,
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -215,17 +246,11 @@ impl CullPass {
         });
         let params = buffer(device, "kappa light culling", size_of::<CullRaw>() as u64, wgpu::BufferUsages::UNIFORM);
         let spheres = buffer(device, "kappa light spheres", 16, wgpu::BufferUsages::STORAGE);
-        CullPass { layout, pipeline, params, spheres, sphere_capacity: 1, group: None }
+        CullPass { layout, pipeline, params, spheres, sphere_capacity: 1 }
     }
 
-    /// Uploads `plan` and binds `tiles` (the tile lists, at least `plan`'s tiles long).
-    pub fn write(
-        &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        plan: &CullPlan,
-        tiles: &wgpu::Buffer,
-    ) -> Result<(), GpuError> {
+    /// Uploads `plan`.
+    pub fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, plan: &CullPlan) -> Result<(), GpuError> {
         let needed = plan.spheres.len().max(1) as u64;
         if needed > self.sphere_capacity {
             let limits = device.limits();
@@ -236,27 +261,36 @@ impl CullPass {
         }
         queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&plan.raw));
         queue.write_buffer(&self.spheres, 0, bytemuck::cast_slice(&plan.spheres));
-        self.group = Some(device.create_bind_group(&wgpu::BindGroupDescriptor {
+        Ok(())
+    }
+
+    /// Records the pass that builds the tile lists of the last [`CullPass::write`] into
+    /// `lists` (at least its tiles long), cut to the depths of `depth` (the depth pre-pass's,
+    /// written before this pass and not while it runs).
+    pub fn encode(
+        &self,
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        tiles: (u32, u32),
+        lists: &wgpu::Buffer,
+        depth: &wgpu::TextureView,
+    ) {
+        let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("kappa light culling"),
             layout: &self.layout,
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: self.params.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: self.spheres.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: tiles.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: lists.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(depth) },
             ],
-        }));
-        Ok(())
-    }
-
-    /// Records the pass that builds the tile lists of the last [`CullPass::write`].
-    pub fn encode(&self, encoder: &mut wgpu::CommandEncoder, tiles: (u32, u32)) {
-        let Some(group) = &self.group else { return };
+        });
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("kappa light culling"),
             timestamp_writes: None,
         });
         pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, group, &[]);
+        pass.set_bind_group(0, &group, &[]);
         pass.dispatch_workgroups(tiles.0, tiles.1, 1);
     }
 }
@@ -282,6 +316,31 @@ mod tests {
 
     fn lamp(at: Vec3, range: f32) -> Light {
         Light::point(at, Vec3::ONE, 1.0).with_attenuation(Attenuation::Range { range })
+    }
+
+    #[test]
+    fn depths_give_back_their_view_distance_within_the_margin() {
+        // As the GPU stores it: d = clip.z / clip.w in f32, from glam's projection, then
+        // t = b / (d + a) in f32. Every distance must come back within the margin.
+        for (near, far) in [(0.1f32, 100.0f32), (0.01, 1000.0), (0.5, 20.0), (0.1, 5000.0)] {
+            let (a, b, m) = depth_to_distance(near, far);
+            assert!(m > 0.0, "{near}..{far}: no margin");
+            let proj = glam::Mat4::perspective_rh(0.8, 1.5, near, far);
+            let mut worst = 0.0f64;
+            for k in 0..2000 {
+                let t = near * (far / near).powf(k as f32 / 1999.0);
+                let clip = proj * glam::Vec4::new(0.1, -0.2, -t, 1.0);
+                let d = clip.z / clip.w;
+                if d.is_nan() || d >= 1.0 {
+                    continue;
+                }
+                let back = b / (d + a);
+                worst = worst.max((f64::from(back) / f64::from(t) - 1.0).abs());
+            }
+            assert!(worst < f64::from(m) * 0.5, "{near}..{far}: off by {worst}, margin {m}");
+        }
+        // Too deep a range for f32 depths: no depth bounds.
+        assert!(depth_to_distance(0.001, 1e6).2 < 0.0);
     }
 
     #[test]

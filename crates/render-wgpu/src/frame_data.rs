@@ -282,6 +282,11 @@ impl FrameData {
         &self.tiles
     }
 
+    /// The tile light lists (written by the culling pass).
+    pub fn tiles(&self) -> &wgpu::Buffer {
+        &self.tiles
+    }
+
     /// The light buffer (shared with the compute pass).
     pub fn lights(&self) -> &wgpu::Buffer {
         &self.lights

@@ -30,7 +30,9 @@
 //!   (negated for mirrored draws) at the centroid, with the mean vertex colour; no provoking
 //!   vertex is involved. Gouraud and Phong draws are indexed, so each vertex is shaded about once.
 //! - Phong pixels are shaded once: a depth pre-pass of the Phong draws (`@invariant` positions),
-//!   then shading with the depth test "equal", like raster-cpu's resolve-then-shade tiles.
+//!   then shading with the depth test "equal", like raster-cpu's resolve-then-shade tiles. With
+//!   light culling the pre-pass is a render pass of its own, and the culling pass between it and
+//!   the shading pass cuts each tile's light list to the depths the pre-pass left there.
 //! - Headless renders of an RGBA8 image alone go to an 8-bit target (`Rgba8UnormSrgb` for sRGB
 //!   encoding) read back as the image, 4 bytes a pixel. When the frame's `extras` ask for the
 //!   linear colour, they go to an `Rgba32Float` target instead, read back and encoded on the

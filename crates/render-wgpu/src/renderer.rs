@@ -275,8 +275,8 @@ impl Renderer {
         let used = self.data.write_frame(device, queue, &self.layouts, frame, mode, tiles_x)?;
         let lighting = self.specialise.then_some(used);
         if let Some(plan) = &plan {
-            let tiles = self.data.ensure_tiles(device, &self.layouts, plan.tile_count());
-            self.cull_pass.get_or_insert_with(|| CullPass::new(device)).write(device, queue, plan, tiles)?;
+            self.data.ensure_tiles(device, &self.layouts, plan.tile_count());
+            self.cull_pass.get_or_insert_with(|| CullPass::new(device)).write(device, queue, plan)?;
         }
         let calls = self.data.write_draws(
             device,
@@ -313,37 +313,72 @@ impl Renderer {
         background: wgpu::Color,
     ) {
         let calls = &prepared.calls;
-        if let (Some(tiles), Some(pass)) = (prepared.cull_tiles, &self.cull_pass) {
-            pass.encode(encoder, tiles);
-        }
         self.light_flat_triangles(encoder, calls);
+        let colour_ops = wgpu::Operations { load: wgpu::LoadOp::Clear(background), store: wgpu::StoreOp::Store };
+        let depth_ops = wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store };
+        let phong = || calls.iter().filter(|c| c.key.mode == ShadingMode::Phong);
+        // Depth of the Phong draws first, so that their pixels are shaded once. It pays on
+        // lavapipe even for one convex mesh and one light (phong-sphere-3k-1pt: 85 ms a frame
+        // with it, 123 ms without; phong-bunny-70k-8pt: 850 against 990 ms).
+        let Some((tiles, cull)) = prepared.cull_tiles.zip(self.cull_pass.as_ref()) else {
+            let mut pass = self.begin_pass(encoder, color, depth, colour_ops, depth_ops);
+            let mut plain_group_3 = true;
+            for call in phong() {
+                self.draw_call(&mut pass, call, depth_key(call.key), &mut plain_group_3);
+            }
+            for call in calls {
+                self.draw_call(&mut pass, call, call.key, &mut plain_group_3);
+            }
+            return;
+        };
+        // With light culling, the pre-pass is a render pass of its own: the culling pass then
+        // cuts each tile's list to the depths it left, and a second render pass shades.
+        {
+            let mut pass = self.begin_pass(encoder, color, depth, colour_ops, depth_ops);
+            let mut plain_group_3 = true;
+            for call in phong() {
+                self.draw_call(&mut pass, call, depth_key(call.key), &mut plain_group_3);
+            }
+        }
+        cull.encode(&self.gpu.device, encoder, tiles, self.data.tiles(), depth);
+        let (colour_ops, depth_ops) = (
+            wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+            wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+        );
+        let mut pass = self.begin_pass(encoder, color, depth, colour_ops, depth_ops);
+        let mut plain_group_3 = true;
+        for call in calls {
+            self.draw_call(&mut pass, call, call.key, &mut plain_group_3);
+        }
+    }
+
+    /// A render pass into `color` and `depth` with the frame's bind groups set.
+    fn begin_pass<'e>(
+        &self,
+        encoder: &'e mut wgpu::CommandEncoder,
+        color: &wgpu::TextureView,
+        depth: &wgpu::TextureView,
+        colour_ops: wgpu::Operations<wgpu::Color>,
+        depth_ops: wgpu::Operations<f32>,
+    ) -> wgpu::RenderPass<'e> {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("kappa frame"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
                 view: color,
                 depth_slice: None,
                 resolve_target: None,
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(background), store: wgpu::StoreOp::Store },
+                ops: colour_ops,
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: depth,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store }),
+                depth_ops: Some(depth_ops),
                 stencil_ops: None,
             }),
             ..Default::default()
         });
         pass.set_bind_group(0, &self.data.frame_group, &[]);
         pass.set_bind_group(3, &self.data.flat_read_group, &[]);
-        // Depth of the Phong draws first, so that their pixels are shaded once. It pays on
-        // lavapipe even for one convex mesh and one light (phong-sphere-3k-1pt: 85 ms a frame
-        // with it, 123 ms without; phong-bunny-70k-8pt: 850 against 990 ms).
-        let mut plain_group_3 = true;
-        for call in calls.iter().filter(|c| c.key.mode == ShadingMode::Phong) {
-            self.draw_call(&mut pass, call, depth_key(call.key), &mut plain_group_3);
-        }
-        for call in calls {
-            self.draw_call(&mut pass, call, call.key, &mut plain_group_3);
-        }
+        pass
     }
 
     /// The compute pass that lights every flat triangle once, before the render pass.

@@ -27,7 +27,8 @@ pub(crate) struct Depth {
 
 impl Depth {
     pub fn new(device: &wgpu::Device, width: u32, height: u32, copy: bool) -> Depth {
-        let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        // Read by the light-culling pass, for the depths of the pre-pass.
+        let mut usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING;
         if copy {
             usage |= wgpu::TextureUsages::COPY_SRC;
         }
