@@ -206,7 +206,7 @@ impl Culler {
                 }
             }
         }
-        if self.kept.len() == all.lights().len() {
+        if self.kept.len() == lights.len() {
             return false;
         }
         if !self.valid || self.kept != self.last {

@@ -9,8 +9,8 @@
 // every side) cut to the depths of the tile's Phong pixels: the pass runs after the depth
 // pre-pass, whose depths (of the Phong draws, the only ones that read the lists) give each
 // tile the nearest and farthest view distance it shades, widened by a margin for rounding. A
-// tile without such a pixel gets an empty list. The test is conservative: a light can be kept where
-// it reaches no pixel, never left out where it reaches one. Every other light (ambient,
+// tile without such a pixel gets an empty list. The test is conservative: a light can be kept
+// where it reaches no pixel, never left out where it reaches one. Every other light (ambient,
 // directional, unranged) comes with a negative radius and is in every tile's list.
 //
 // Layout of `tile_lights`, per tile: the count, then up to TILE_MAX indices. A tile with more
@@ -152,7 +152,7 @@ fn cs_cull(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index
         workgroupBarrier();
         let m0 = atomicLoad(&marks[0]);
         let m1 = atomicLoad(&marks[1]);
-        // The marks of the threads below this one (shift amounts are taken modulo 32).
+        // The marks of the threads below this one (the shift that `select` keeps is below 32).
         let below_low = countOneBits(m0 & ((1u << tid) - 1u));
         let below_high = countOneBits(m0) + countOneBits(m1 & ((1u << (tid - 32u)) - 1u));
         let slot = count + select(below_low, below_high, tid >= 32u);

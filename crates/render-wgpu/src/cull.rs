@@ -97,9 +97,7 @@ fn phong_bounds(frame: &Frame) -> Option<(DVec3, DVec3)> {
             continue;
         }
         let m = d.transform.as_dmat4();
-        for k in 0..8 {
-            let pick = |bit: usize, a: f32, b: f32| f64::from(if k & bit == 0 { a } else { b });
-            let c = DVec3::new(pick(1, mlo.x, mhi.x), pick(2, mlo.y, mhi.y), pick(4, mlo.z, mhi.z));
+        for c in corners(mlo.as_dvec3(), mhi.as_dvec3()) {
             let w = m.transform_point3(c);
             lo = lo.min(w);
             hi = hi.max(w);
@@ -115,14 +113,18 @@ fn culling_keeps_every_light(frame: &Frame, (lo, hi): (DVec3, DVec3)) -> bool {
     frame.lights.iter().all(|l| {
         let (Some(range), Some(p)) = (l.range(), l.position()) else { return true };
         let (p, r) = (p.as_dvec3(), f64::from(range));
-        (0..8).all(|k| {
-            let c = DVec3::new(
-                if k & 1 == 0 { lo.x } else { hi.x },
-                if k & 2 == 0 { lo.y } else { hi.y },
-                if k & 4 == 0 { lo.z } else { hi.z },
-            );
-            c.distance(p) < r
-        })
+        corners(lo, hi).iter().all(|c| c.distance(p) < r)
+    })
+}
+
+/// The eight corners of the box `[lo, hi]`.
+fn corners(lo: DVec3, hi: DVec3) -> [DVec3; 8] {
+    core::array::from_fn(|k| {
+        DVec3::new(
+            if k & 1 == 0 { lo.x } else { hi.x },
+            if k & 2 == 0 { lo.y } else { hi.y },
+            if k & 4 == 0 { lo.z } else { hi.z },
+        )
     })
 }
 
@@ -179,8 +181,9 @@ pub(crate) fn plan(frame: &Frame, limits: &wgpu::Limits) -> Option<CullPlan> {
 /// a view distance, t = b / (d + a), and the relative margin that keeps the result
 /// conservative: d is stored and the formula evaluated in f32, where d + a loses up to a few
 /// ulps of |a| ≈ 1 against |d + a| ≥ near/(far − near), so the distance is off by up to a few
-/// 2⁻²⁴·far/near: the margin allows 16 of them, plus 10⁻³ for the pixel's own rounding. Where that would exceed a
-/// quarter, the margin is −1: no depth bounds, the near and far planes instead.
+/// 2⁻²⁴·far/near: the margin allows 16 of them, plus 10⁻³ for the pixel's own rounding. Where
+/// that would exceed a quarter, the margin is −1: no depth bounds, the near and far planes
+/// instead.
 fn depth_to_distance(near: f32, far: f32) -> (f32, f32, f32) {
     let (n, f) = (f64::from(near), f64::from(far));
     let a = f / (n - f);

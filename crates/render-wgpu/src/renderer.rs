@@ -314,39 +314,30 @@ impl Renderer {
     ) {
         let calls = &prepared.calls;
         self.light_flat_triangles(encoder, calls);
-        let colour_ops = wgpu::Operations { load: wgpu::LoadOp::Clear(background), store: wgpu::StoreOp::Store };
-        let depth_ops = wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store };
-        let phong = || calls.iter().filter(|c| c.key.mode == ShadingMode::Phong);
+        let clear = (
+            wgpu::Operations { load: wgpu::LoadOp::Clear(background), store: wgpu::StoreOp::Store },
+            wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Store },
+        );
+        let mut pass = self.begin_pass(encoder, color, depth, clear);
         // Depth of the Phong draws first, so that their pixels are shaded once. It pays on
         // lavapipe even for one convex mesh and one light (phong-sphere-3k-1pt: 85 ms a frame
         // with it, 123 ms without; phong-bunny-70k-8pt: 850 against 990 ms).
-        let Some((tiles, cull)) = prepared.cull_tiles.zip(self.cull_pass.as_ref()) else {
-            let mut pass = self.begin_pass(encoder, color, depth, colour_ops, depth_ops);
-            let mut plain_group_3 = true;
-            for call in phong() {
-                self.draw_call(&mut pass, call, depth_key(call.key), &mut plain_group_3);
-            }
-            for call in calls {
-                self.draw_call(&mut pass, call, call.key, &mut plain_group_3);
-            }
-            return;
-        };
+        let mut plain_group_3 = true;
+        for call in calls.iter().filter(|c| c.key.mode == ShadingMode::Phong) {
+            self.draw_call(&mut pass, call, depth_key(call.key), &mut plain_group_3);
+        }
         // With light culling, the pre-pass is a render pass of its own: the culling pass then
         // cuts each tile's list to the depths it left, and a second render pass shades.
-        {
-            let mut pass = self.begin_pass(encoder, color, depth, colour_ops, depth_ops);
-            let mut plain_group_3 = true;
-            for call in phong() {
-                self.draw_call(&mut pass, call, depth_key(call.key), &mut plain_group_3);
-            }
+        if let Some((tiles, cull)) = prepared.cull_tiles.zip(self.cull_pass.as_ref()) {
+            drop(pass);
+            cull.encode(&self.gpu.device, encoder, tiles, self.data.tiles(), depth);
+            let load = (
+                wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+                wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
+            );
+            pass = self.begin_pass(encoder, color, depth, load);
+            plain_group_3 = true;
         }
-        cull.encode(&self.gpu.device, encoder, tiles, self.data.tiles(), depth);
-        let (colour_ops, depth_ops) = (
-            wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
-            wgpu::Operations { load: wgpu::LoadOp::Load, store: wgpu::StoreOp::Store },
-        );
-        let mut pass = self.begin_pass(encoder, color, depth, colour_ops, depth_ops);
-        let mut plain_group_3 = true;
         for call in calls {
             self.draw_call(&mut pass, call, call.key, &mut plain_group_3);
         }
@@ -358,8 +349,7 @@ impl Renderer {
         encoder: &'e mut wgpu::CommandEncoder,
         color: &wgpu::TextureView,
         depth: &wgpu::TextureView,
-        colour_ops: wgpu::Operations<wgpu::Color>,
-        depth_ops: wgpu::Operations<f32>,
+        (colour_ops, depth_ops): (wgpu::Operations<wgpu::Color>, wgpu::Operations<f32>),
     ) -> wgpu::RenderPass<'e> {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("kappa frame"),
