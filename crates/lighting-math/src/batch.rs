@@ -169,8 +169,10 @@ fn check_lengths(input: &BatchInput, out: &[&mut [f32]; 3]) -> Result<(), BatchL
 }
 
 /// Shades every point of `input` and writes the sum of `options.terms` to `out` (linear RGB).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn shade_batch(
     lights: &[Prepared<f32>],
+    keep: Option<&[u32]>,
     options: &LightingOptions,
     eye: &EyeT<f32>,
     level: SimdLevel,
@@ -184,11 +186,11 @@ pub(crate) fn shade_batch(
     match level {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `best_available` detected AVX-512F on this CPU.
-        SimdLevel::Avx512 => unsafe { kernel_avx512(lights, options, eye, input, surface, &mut out) },
+        SimdLevel::Avx512 => unsafe { kernel_avx512(lights, keep, options, eye, input, surface, &mut out) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `best_available` detected AVX2 and FMA on this CPU.
-        SimdLevel::Avx2 => unsafe { kernel_avx2(lights, options, eye, input, surface, &mut out) },
-        _ => kernel::<f32>(lights, options, eye, input, surface, &mut out),
+        SimdLevel::Avx2 => unsafe { kernel_avx2(lights, keep, options, eye, input, surface, &mut out) },
+        _ => kernel::<f32>(lights, keep, options, eye, input, surface, &mut out),
     }
     Ok(())
 }
@@ -197,31 +199,34 @@ pub(crate) fn shade_batch(
 #[target_feature(enable = "avx512f")]
 fn kernel_avx512(
     lights: &[Prepared<f32>],
+    keep: Option<&[u32]>,
     options: &LightingOptions,
     eye: &EyeT<f32>,
     input: &BatchInput,
     surface: &Surface,
     out: &mut [&mut [f32]; 3],
 ) {
-    kernel::<F32x16>(lights, options, eye, input, surface, out)
+    kernel::<F32x16>(lights, keep, options, eye, input, surface, out)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn kernel_avx2(
     lights: &[Prepared<f32>],
+    keep: Option<&[u32]>,
     options: &LightingOptions,
     eye: &EyeT<f32>,
     input: &BatchInput,
     surface: &Surface,
     out: &mut [&mut [f32]; 3],
 ) {
-    kernel::<F32x8>(lights, options, eye, input, surface, out)
+    kernel::<F32x8>(lights, keep, options, eye, input, surface, out)
 }
 
 #[inline(always)]
 fn kernel<L: Lanes + FromScalar<f32>>(
     lights: &[Prepared<f32>],
+    keep: Option<&[u32]>,
     options: &LightingOptions,
     eye: &EyeT<f32>,
     input: &BatchInput,
@@ -248,7 +253,13 @@ fn kernel<L: Lanes + FromScalar<f32>>(
         if let Some(t) = input.emissive_tint {
             surf.emissive = surf.emissive.mul(load3::<L>(t, start..end, [1.0; 3]));
         }
-        let terms = shade_point(lights, options, &eye_t, p, nrm, back, &surf);
+        let terms = match keep {
+            None => shade_point(lights, options, &eye_t, p, nrm, back, &surf),
+            Some(keep) => {
+                let kept = keep.iter().filter_map(|&i| lights.get(i as usize));
+                shade_point(kept, options, &eye_t, p, nrm, back, &surf)
+            }
+        };
         let c = sum_terms(&terms, options.terms);
         let m = L::splat(f32::MAX as f64);
         let c = V3::new(c.x.min(m), c.y.min(m), c.z.min(m));

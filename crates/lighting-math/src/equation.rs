@@ -301,8 +301,8 @@ fn pow_one_minus<T: Real>(u: T, sigma: T) -> T {
 ///
 /// `normal` need not be unit length; `back_facing` flips it when `options.two_sided`.
 #[inline(always)]
-pub(crate) fn shade_point<S: Real, T: FromScalar<S>>(
-    lights: &[Prepared<S>],
+pub(crate) fn shade_point<'a, S: Real + 'a, T: FromScalar<S>>(
+    lights: impl IntoIterator<Item = &'a Prepared<S>>,
     options: &LightingOptions,
     eye: &EyeT<T>,
     position: V3<T>,

@@ -240,6 +240,49 @@ impl Lighting {
         surface: &Surface,
         out: [&mut [f32]; 3],
     ) -> Result<(), BatchLengthError> {
-        batch::shade_batch(&self.prepared, &self.options, &self.eye_f32, level, input, surface, out)
+        batch::shade_batch(&self.prepared, None, &self.options, &self.eye_f32, level, input, surface, out)
+    }
+
+    /// [`Lighting::shade_batch`] with only the lights whose indices (into [`Lighting::lights`])
+    /// `keep` lists, in its order; indices past the end are ignored. Nothing is copied: a
+    /// culler that knows which lights reach a batch passes their indices. With `keep` in
+    /// increasing order the result is bit-identical to [`Lighting::shade_batch`] wherever the
+    /// left-out lights contribute exactly zero (the sums keep the kept lights' order), as with
+    /// [`Lighting::assign_subset`].
+    ///
+    /// ```
+    /// use glam::Vec3;
+    /// use lighting_math::{BatchInput, Eye, Light, Lighting, LightingOptions, SimdLevel, Surface};
+    ///
+    /// let lights = [Light::point(Vec3::Y, Vec3::ONE, 1.0), Light::directional(Vec3::NEG_Y, Vec3::ONE, 1.0)];
+    /// let lighting = Lighting::new(&lights, LightingOptions::default(), Eye::looking_at(Vec3::Z, Vec3::ZERO));
+    /// let (zero, up) = ([0.0f32], [1.0f32]);
+    /// let input = BatchInput {
+    ///     position: [&zero, &zero, &zero],
+    ///     normal: [&zero, &up, &zero],
+    ///     back_facing: &[],
+    ///     tint: None,
+    ///     ambient_tint: None,
+    ///     emissive_tint: None,
+    /// };
+    /// let surface = Surface::default();
+    /// let (mut r, mut g, mut b) = ([0.0f32], [0.0f32], [0.0f32]);
+    /// lighting.shade_batch_subset(SimdLevel::Scalar, &[1], &input, &surface, [&mut r, &mut g, &mut b])?;
+    /// // Only the sun: the same colour as a lighting that holds nothing else.
+    /// let sun = Lighting::new(&lights[1..], LightingOptions::default(), Eye::looking_at(Vec3::Z, Vec3::ZERO));
+    /// let (mut r1, mut g1, mut b1) = ([0.0f32], [0.0f32], [0.0f32]);
+    /// sun.shade_batch(SimdLevel::Scalar, &input, &surface, [&mut r1, &mut g1, &mut b1])?;
+    /// assert_eq!((r, g, b), (r1, g1, b1));
+    /// # Ok::<(), lighting_math::BatchLengthError>(())
+    /// ```
+    pub fn shade_batch_subset(
+        &self,
+        level: SimdLevel,
+        keep: &[u32],
+        input: &BatchInput,
+        surface: &Surface,
+        out: [&mut [f32]; 3],
+    ) -> Result<(), BatchLengthError> {
+        batch::shade_batch(&self.prepared, Some(keep), &self.options, &self.eye_f32, level, input, surface, out)
     }
 }

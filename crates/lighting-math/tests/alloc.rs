@@ -1,5 +1,5 @@
-//! `Lighting::shade` and `Lighting::shade_batch` allocate nothing (they run per vertex and per
-//! pixel block): counted with a global allocator wrapper.
+//! `Lighting::shade`, `Lighting::shade_batch` and `Lighting::shade_batch_subset` allocate
+//! nothing (they run per vertex and per pixel block): counted with a global allocator wrapper.
 
 mod common;
 
@@ -75,6 +75,10 @@ fn shading_does_not_allocate() {
             emissive_tint: None,
         };
         lighting.shade_batch(*level, &input, &surface, [&mut r, &mut g, &mut b]).expect("equal lengths");
+        acc += r[n / 2];
+        lighting
+            .shade_batch_subset(*level, &[1, 3, 8], &input, &surface, [&mut r, &mut g, &mut b])
+            .expect("equal lengths");
         acc += r[n / 2];
     }
     let after = allocations();

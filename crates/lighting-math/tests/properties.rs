@@ -250,6 +250,31 @@ proptest! {
     }
 
     #[test]
+    fn a_batch_of_a_subset_is_the_batch_of_a_lighting_of_that_subset(
+        lights in prop::collection::vec(light(), 1..10),
+        picks in prop::collection::vec(any::<bool>(), 10),
+        options in options(),
+        surface in surface(),
+        eye in v3(-6.0, 6.0),
+        points in prop::collection::vec(point(), 1..40),
+    ) {
+        let look = Eye::looking_at(eye, Vec3::ZERO);
+        let lighting = Lighting::new(&lights, options, look);
+        let mut keep: Vec<u32> = (0..lights.len() as u32).filter(|&i| picks[i as usize]).collect();
+        let subset = Lighting::new(&keep.iter().map(|&i| lights[i as usize]).collect::<Vec<_>>(), options, look);
+        // Indices past the end are ignored.
+        keep.push(lights.len() as u32);
+        keep.push(u32::MAX);
+        for level in levels() {
+            let got = common::batch_of(&lighting, Some(&keep), level, &points, &surface);
+            let want = common::batch(&subset, level, &points, &surface);
+            for (g, w) in got.iter().zip(&want) {
+                prop_assert_eq!(g.to_array().map(f32::to_bits), w.to_array().map(f32::to_bits), "{}", level.name());
+            }
+        }
+    }
+
+    #[test]
     fn smooth_cone_is_continuous_across_its_edges(
         a in 0.0f32..=89.0,
         b in 0.0f32..=89.0,

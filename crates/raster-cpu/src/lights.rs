@@ -149,8 +149,8 @@ fn behind(light: &Light, lo: DVec3, hi: DVec3, nlo: DVec3, nhi: DVec3) -> bool {
 /// its buffers have grown.
 #[derive(Debug, Default)]
 pub(crate) struct Culler {
-    kept: Vec<usize>,
-    last: Vec<usize>,
+    kept: Vec<u32>,
+    last: Vec<u32>,
     /// `last` describes what the caller's lighting holds.
     valid: bool,
     /// The range test's arrays of the lighting culled from, built at its first cull after a
@@ -160,14 +160,14 @@ pub(crate) struct Culler {
 }
 
 impl Culler {
-    /// Forgets what the caller's lighting `out` holds (call when the frame's lights change),
-    /// and makes room for culling up to `n` lights without allocating.
-    pub fn reset(&mut self, n: usize, out: &mut Lighting) {
+    /// Forgets what the caller's lighting holds (call when the frame's lights change), and
+    /// makes room for culling up to `n` lights without allocating (the caller's lighting, for
+    /// [`Culler::cull`], reserves its own: [`Lighting::reserve_lights`]).
+    pub fn reset(&mut self, n: usize) {
         self.valid = false;
         self.spheres_valid = false;
         self.kept.reserve(n.saturating_sub(self.kept.len()));
         self.last.reserve(n.saturating_sub(self.last.len()));
-        out.reserve_lights(n);
     }
 
     /// Forgets what the caller's lighting holds (call when the lighting culled from changes).
@@ -188,6 +188,23 @@ impl Culler {
         normals: Option<(Vec3, Vec3)>,
         out: &mut Lighting,
     ) -> bool {
+        if self.keep(all, lo, hi, normals).is_none() {
+            return false;
+        }
+        if !self.valid || self.kept != self.last {
+            out.assign_subset(all, self.kept.iter().map(|&i| i as usize));
+            core::mem::swap(&mut self.kept, &mut self.last);
+            self.valid = true;
+        }
+        true
+    }
+
+    /// The indices (increasing) of the lights of `all` that may reach the box `[lo, hi]`
+    /// (facing one of the normals in `normals`, if given), for
+    /// [`Lighting::shade_batch_subset`]; `None` when every light is kept. Copies no light.
+    /// `all` must be the lighting of the previous call unless [`Culler::reset`] or
+    /// [`Culler::forget`] came between (the range test's arrays are kept from call to call).
+    pub fn keep(&mut self, all: &Lighting, lo: Vec3, hi: Vec3, normals: Option<(Vec3, Vec3)>) -> Option<&[u32]> {
         let (lo, hi) = (lo.as_dvec3(), hi.as_dvec3());
         let normals = normals.map(|(a, b)| (a.as_dvec3(), b.as_dvec3()));
         let lights = all.lights();
@@ -202,19 +219,11 @@ impl Culler {
                 let i = start + bits.trailing_zeros() as usize;
                 bits &= bits - 1;
                 if reaches_otherwise(&lights[i], lo, hi, normals) {
-                    self.kept.push(i);
+                    self.kept.push(i as u32);
                 }
             }
         }
-        if self.kept.len() == lights.len() {
-            return false;
-        }
-        if !self.valid || self.kept != self.last {
-            out.assign_subset(all, self.kept.iter().copied());
-            core::mem::swap(&mut self.kept, &mut self.last);
-            self.valid = true;
-        }
-        true
+        (self.kept.len() != lights.len()).then_some(&self.kept[..])
     }
 
     /// [`Culler::cull`] by position only.
@@ -235,8 +244,18 @@ mod tests {
     fn kept(all: &Lighting, lo: Vec3, hi: Vec3, normals: Option<(Vec3, Vec3)>) -> Vec<Light> {
         let mut c = Culler::default();
         let mut out = Lighting::default();
-        c.reset(all.lights().len(), &mut out);
-        if c.cull(all, lo, hi, normals, &mut out) { out.lights().to_vec() } else { all.lights().to_vec() }
+        c.reset(all.lights().len());
+        out.reserve_lights(all.lights().len());
+        let culled = if c.cull(all, lo, hi, normals, &mut out) { out.lights().to_vec() } else { all.lights().to_vec() };
+        // The indices of `keep` name the very lights `cull` copies.
+        let mut k = Culler::default();
+        k.reset(all.lights().len());
+        let named: Vec<Light> = match k.keep(all, lo, hi, normals) {
+            Some(ix) => ix.iter().map(|&i| all.lights()[i as usize]).collect(),
+            None => all.lights().to_vec(),
+        };
+        assert_eq!(named, culled);
+        culled
     }
 
     #[test]

@@ -204,7 +204,8 @@ fn light_vertices(frame: &Frame, precision: Precision, buf: &mut Buffers, total:
             continue;
         }
         if fast {
-            culler.reset(lighting.lights().len(), &mut slot.0);
+            culler.reset(lighting.lights().len());
+            slot.0.reserve_lights(lighting.lights().len());
             let range = info.base as usize..info.base as usize + draw.mesh.positions.len();
             slot.1 = vertex::cull_for_draw(&verts.world[range], lighting, &mut slot.0, culler);
         }
@@ -257,10 +258,10 @@ pub(crate) fn render_frame(
     // to cull every light of this one (a thread may meet its first tile in any frame). Within
     // the frame it stays valid from tile to tile.
     for s in &mut buf.scratch {
-        let TileScratch { culler, lighting, tile_culler, tile_lighting, .. } =
-            s.get_mut().unwrap_or_else(|e| e.into_inner());
-        culler.reset(frame.lights.len(), lighting);
-        tile_culler.reset(frame.lights.len(), tile_lighting);
+        let TileScratch { culler, tile_culler, tile_lighting, .. } = s.get_mut().unwrap_or_else(|e| e.into_inner());
+        culler.reset(frame.lights.len());
+        tile_culler.reset(frame.lights.len());
+        tile_lighting.reserve_lights(frame.lights.len());
     }
     let Rendered { linear, depth, rgba8, .. } = out;
     let outs = Outs {

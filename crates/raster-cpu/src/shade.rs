@@ -450,27 +450,14 @@ fn light_block(
         return;
     }
     let base = b * BLOCK_PX;
-    let TileScratch {
-        kind: kinds,
-        draw,
-        pos,
-        nrm,
-        tint,
-        amb,
-        emi,
-        color,
-        out,
-        lighting: culled,
-        culler,
-        tile_lighting,
-        ..
-    } = s;
+    let TileScratch { kind: kinds, draw, pos, nrm, tint, amb, emi, color, out, culler, tile_lighting, .. } = s;
     let all: &Lighting = if tile_culled { tile_lighting } else { ctx.lighting };
     let normals = (Vec3::from_array(bounds.nlo), Vec3::from_array(bounds.nhi));
-    let use_culled = ctx.cull_lights
-        && culler.cull(all, Vec3::from_array(bounds.lo), Vec3::from_array(bounds.hi), Some(normals), culled);
-    let lighting: &Lighting = if use_culled { culled } else { all };
-    let n_lights = lighting.lights().len();
+    let (lo, hi) = (Vec3::from_array(bounds.lo), Vec3::from_array(bounds.hi));
+    // The block's lights, as indices into `all` (nothing copied); `None`: every light.
+    let keep = if ctx.cull_lights { culler.keep(all, lo, hi, Some(normals)) } else { None };
+    let lighting = Lights { all, keep };
+    let n_lights = keep.map_or(all.lights().len(), <[u32]>::len);
     let mut r = 0;
     while r < BLOCK {
         if rows[r] == 0 {
@@ -526,6 +513,13 @@ fn uniform(draws: &[u32], bits: u32, d: u32) -> bool {
     same
 }
 
+/// A block's lights: `all`, or the lights of `all` that `keep` lists.
+#[derive(Clone, Copy)]
+struct Lights<'a> {
+    all: &'a Lighting,
+    keep: Option<&'a [u32]>,
+}
+
 /// The per-pixel inputs: position, normal, tint (m_d), ambient and emissive modulations.
 type Attrs<'a> = [&'a Box<[[f32; TILE_PX]; 3]>; 5];
 
@@ -534,7 +528,7 @@ type Attrs<'a> = [&'a Box<[[f32; TILE_PX]; 3]>; 5];
 fn shade_run(
     ctx: &ShadeCtx,
     level: SimdLevel,
-    lighting: &Lighting,
+    lighting: Lights,
     d: u32,
     range: &core::ops::Range<usize>,
     [pos, nrm, tint, amb, emi]: Attrs,
@@ -554,7 +548,11 @@ fn shade_run(
     };
     let n = range.len();
     let [o0, o1, o2] = out;
-    let res = lighting.shade_batch(level, &input, &info.surface, [&mut o0[..n], &mut o1[..n], &mut o2[..n]]);
+    let out = [&mut o0[..n], &mut o1[..n], &mut o2[..n]];
+    let res = match lighting.keep {
+        None => lighting.all.shade_batch(level, &input, &info.surface, out),
+        Some(keep) => lighting.all.shade_batch_subset(level, keep, &input, &info.surface, out),
+    };
     // Every array above has the range's length, so the batch cannot reject it.
     debug_assert!(res.is_ok(), "{res:?}");
 }

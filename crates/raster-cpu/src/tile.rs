@@ -181,9 +181,7 @@ pub(crate) struct TileScratch {
     pub out: Box<[[f32; BLOCK_PX]; 3]>,
     /// Texture data of the textured triangles in the attribute pass's cache (same slots).
     pub tex_prep: Box<[TexPrep; PREP_CACHE]>,
-    /// The lights of the block being shaded.
-    pub lighting: Lighting,
-    /// Culls the frame's lights per block.
+    /// Culls the tile's lights per block (into indices: no light is copied).
     pub culler: Culler,
     /// The lights of the tile being shaded, when the frame has many (see `shade::light_blocks`).
     pub tile_lighting: Lighting,
@@ -214,7 +212,6 @@ impl Default for TileScratch {
             amb: Box::new([[1.0; TILE_PX]; 3]),
             emi: Box::new([[1.0; TILE_PX]; 3]),
             tex_prep: Box::new([TexPrep::default(); PREP_CACHE]),
-            lighting: Lighting::default(),
             culler: Culler::default(),
             tile_lighting: Lighting::default(),
             tile_culler: Culler::default(),

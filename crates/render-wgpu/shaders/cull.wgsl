@@ -8,8 +8,10 @@
 // margin), tested against the tile's sub-frustum (its four side planes, widened by a pixel on
 // every side) cut to the depths of the tile's Phong pixels: the pass runs after the depth
 // pre-pass, whose depths (of the Phong draws, the only ones that read the lists) give each
-// tile the nearest and farthest view distance it shades, widened by a margin for rounding. A
-// tile without such a pixel gets an empty list. The test is conservative: a light can be kept
+// tile the nearest and farthest view distance it shades, widened by a margin for rounding; a
+// sphere that passes the planes and distances must also reach the view-space box around that
+// cut sub-frustum (which leaves out the spheres that only pass near its corners). A tile
+// without such a pixel gets an empty list. The test is conservative: a light can be kept
 // where it reaches no pixel, never left out where it reaches one. Every other light (ambient,
 // directional, unranged) comes with a negative radius and is in every tile's list.
 //
@@ -78,7 +80,18 @@ fn touches(s: vec4<f32>, lo: vec2<f32>, hi: vec2<f32>, t: vec2<f32>) -> bool {
         || outside(vec3<f32>(0.0, params.p11, y_bottom), c, r) || outside(vec3<f32>(0.0, -params.p11, -y_top), c, r) {
         return false;
     }
-    return !(-c.z + r < t.x || -c.z - r > t.y);
+    if -c.z + r < t.x || -c.z - r > t.y {
+        return false;
+    }
+    // The box around the sub-frustum between the distances (its corners: x = x_ndc·t / p00,
+    // y = y_ndc·t / p11, z = −t): the planes above keep spheres that only pass near the
+    // frustum's corners, which a narrow tile has many of; the box leaves most of them out.
+    let xs = vec4<f32>(x0 * t.x, x1 * t.x, x0 * t.y, x1 * t.y) / params.p00;
+    let ys = vec4<f32>(y_bottom * t.x, y_top * t.x, y_bottom * t.y, y_top * t.y) / params.p11;
+    let box_lo = vec3<f32>(min(min(xs.x, xs.y), min(xs.z, xs.w)), min(min(ys.x, ys.y), min(ys.z, ys.w)), -t.y);
+    let box_hi = vec3<f32>(max(max(xs.x, xs.y), max(xs.z, xs.w)), max(max(ys.x, ys.y), max(ys.z, ys.w)), -t.x);
+    let q = clamp(c, box_lo, box_hi) - c;
+    return !(dot(q, q) > r * r);
 }
 
 // The view distance of depth `d`.

@@ -6,7 +6,9 @@
 //! beyond the range) are ever left out; they are tested as view-space spheres, widened by a
 //! margin, against each tile's sub-frustum cut to the view distances of the depths the pre-pass
 //! left in the tile (widened by [`depth_to_distance`]'s margin; a tile without a Phong pixel gets
-//! an empty list). A frame whose cullable lights all reach the whole box of its Phong vertices
+//! an empty list): its four side planes, its near and far distances, and the view-space box
+//! around it (the planes alone keep the spheres that pass only near the sub-frustum's corners,
+//! which a narrow tile has many of). A frame whose cullable lights all reach the whole box of its Phong vertices
 //! gets no culling pass at all. Ambient, directional and unranged lights, and any
 //! light with a non-finite position, range or colour, are in every tile's list. The lists keep
 //! the lights' order, so a pixel sums the same non-zero terms in the same order as with the full
@@ -21,10 +23,64 @@ use lighting_math::Light;
 use material::{EyeSpace, Frame};
 use std::num::NonZeroU64;
 
+/// The light lists of a frame's culling pass ([`crate::Renderer::last_tile_lights`]): how many
+/// lights each 16×16-pixel tile's Phong pixels loop.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TileLights {
+    /// Tiles across and down.
+    pub tiles: (u32, u32),
+    /// Per tile, row by row from the top left: the length of its list, or `None` where the
+    /// list overflowed [`TileLights::MAX`] and its pixels loop every light of the frame.
+    pub counts: Vec<Option<u32>>,
+}
+
+impl TileLights {
+    /// The most lights a tile's list holds.
+    pub const MAX: u32 = TILE_MAX;
+
+    /// The mean list length over the tiles whose lists did not overflow (0 for none).
+    pub fn mean(&self) -> f64 {
+        let kept: Vec<u32> = self.counts.iter().flatten().copied().collect();
+        if kept.is_empty() { 0.0 } else { kept.iter().map(|&c| c as f64).sum::<f64>() / kept.len() as f64 }
+    }
+}
+
+/// Reads the counts of the `tiles` lists in `lists` back from the device.
+pub(crate) fn read_counts(
+    gpu: &crate::context::Gpu,
+    lists: &wgpu::Buffer,
+    tiles: (u32, u32),
+) -> Result<Vec<Option<u32>>, GpuError> {
+    let n = tiles.0 as u64 * tiles.1 as u64;
+    let bytes = n * TILE_STRIDE * 4;
+    if bytes > lists.size() {
+        return Err(GpuError::Wgpu(format!("{n} tile lists do not fit the {}-byte list buffer", lists.size())));
+    }
+    let staging = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("kappa light tiles read-back"),
+        size: bytes.max(4),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = gpu.device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(lists, 0, &staging, 0, bytes);
+    gpu.queue.submit([encoder.finish()]);
+    let mut counts = Vec::with_capacity(n as usize);
+    crate::targets::read_rows(gpu, &staging, TILE_STRIDE as usize * 4, 4, n as usize, |row| {
+        if let Some(&[a, b, c, d]) = row.get(..4).and_then(|r| <&[u8; 4]>::try_from(r).ok()) {
+            let count = u32::from_le_bytes([a, b, c, d]);
+            counts.push((count != TILE_OVERFLOW).then_some(count));
+        }
+    })?;
+    Ok(counts)
+}
+
 /// Pixels per tile side (`TILE_SIZE` in cull.wgsl and render.wgsl).
 pub(crate) const TILE_SIZE: u32 = 16;
 /// Light indices per tile list (`TILE_MAX`).
 pub(crate) const TILE_MAX: u32 = 256;
+/// The count of a tile whose lights overflowed its list (`TILE_OVERFLOW`).
+pub(crate) const TILE_OVERFLOW: u32 = u32::MAX;
 /// `u32`s per tile: the count, then the indices (`TILE_STRIDE`).
 pub(crate) const TILE_STRIDE: u64 = TILE_MAX as u64 + 1;
 

@@ -2,6 +2,10 @@
 
 use crate::GpuError;
 use crate::cull::TILE_STRIDE;
+
+/// The tile lists are written by the culling pass and read by the shading pass, and copied out
+/// only by [`crate::Renderer::last_tile_lights`].
+const TILES_USAGE: wgpu::BufferUsages = wgpu::BufferUsages::STORAGE.union(wgpu::BufferUsages::COPY_SRC);
 use crate::layouts::{Layouts, PipelineKey};
 use crate::meshes::{MeshCache, check_storage};
 use crate::raw::{
@@ -189,7 +193,7 @@ impl FrameData {
         let frame = buffer(device, "kappa frame", size_of::<FrameRaw>() as u64, wgpu::BufferUsages::UNIFORM);
         let lights = light_buffer(device, UNIFORM_LIGHT_CAPACITY);
         let draws = buffer(device, "kappa draws", draw_stride, wgpu::BufferUsages::UNIFORM);
-        let tiles = buffer(device, "kappa light tiles", TILE_STRIDE * 4, wgpu::BufferUsages::STORAGE);
+        let tiles = buffer(device, "kappa light tiles", TILE_STRIDE * 4, TILES_USAGE);
         let flat = buffer(device, "kappa flat colours", FLAT_BYTES, wgpu::BufferUsages::STORAGE);
         let (flat_read_group, flat_write_group) = flat_groups(device, layouts, &flat);
         FrameData {
@@ -275,7 +279,7 @@ impl FrameData {
             let limits = device.limits();
             let max = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / (TILE_STRIDE * 4);
             let capacity = needed.next_power_of_two().min(max).max(needed);
-            self.tiles = buffer(device, "kappa light tiles", capacity * TILE_STRIDE * 4, wgpu::BufferUsages::STORAGE);
+            self.tiles = buffer(device, "kappa light tiles", capacity * TILE_STRIDE * 4, TILES_USAGE);
             self.tile_capacity = capacity;
             self.frame_group = frame_group(device, layouts, &self.frame, &self.lights, &self.tiles);
         }

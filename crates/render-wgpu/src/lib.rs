@@ -109,6 +109,7 @@ mod textures;
 mod variant;
 
 pub use compute::ShadeInput;
+pub use cull::TileLights;
 pub use error::GpuError;
 pub use raw::{LightRaw, to_raw};
 pub use renderer::Renderer;

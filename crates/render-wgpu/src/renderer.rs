@@ -32,6 +32,8 @@ pub struct Renderer {
     /// Light culling per tile (on by default) and its pass, built on first use.
     cull_lights: bool,
     cull_pass: Option<CullPass>,
+    /// The tiles of the last frame's culling pass (`None`: it ran none).
+    last_cull_tiles: Option<(u32, u32)>,
     /// Pipelines specialised to what each frame uses (on by default), or generic.
     specialise: bool,
     last_variants: Vec<ShaderVariant>,
@@ -87,6 +89,7 @@ impl Renderer {
             last_read_back: 0,
             cull_lights: true,
             cull_pass: None,
+            last_cull_tiles: None,
             specialise: true,
             last_variants: Vec::new(),
         })
@@ -217,6 +220,15 @@ impl Renderer {
         self.last_read_back
     }
 
+    /// The light lists the last rendered frame's culling pass built, read back from the device
+    /// (a diagnostic: it waits for the device); `None` when that frame ran no culling pass
+    /// (culling off, no Phong draw, or no light it could leave out).
+    pub fn last_tile_lights(&self) -> Result<Option<crate::TileLights>, GpuError> {
+        let Some(tiles) = self.last_cull_tiles else { return Ok(None) };
+        let counts = crate::cull::read_counts(&self.gpu, self.data.tiles(), tiles)?;
+        Ok(Some(crate::TileLights { tiles, counts }))
+    }
+
     /// Renders `frame` into `view` (for example a window surface's texture) of `format`,
     /// `frame.output.width × height` pixels, encoding as `frame.output.encoding` asks (in the
     /// shader for unorm targets, by the hardware for sRGB targets). Submits the work; does not
@@ -301,6 +313,7 @@ impl Renderer {
         self.gpu.take_errors()?;
         self.last_variants.clear();
         self.last_variants.extend(calls.iter().map(|c| c.key.variant));
+        self.last_cull_tiles = plan.as_ref().map(|p| p.tiles);
         Ok(Prepared { calls, cull_tiles: plan.map(|p| p.tiles) })
     }
 

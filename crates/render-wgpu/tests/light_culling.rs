@@ -1,6 +1,7 @@
 //! Light culling per screen tile (the compute pass before the render pass): a frame with about a
 //! thousand ranged lights, a handful of which reach each pixel, renders as raster-cpu renders it
 //! and as the same frame with culling off; so does a frame whose lights overflow a tile's list.
+//! The lists hold every light that reaches a pixel of their tile, and few others.
 
 mod common;
 
@@ -183,4 +184,54 @@ fn culling_follows_the_camera_far_from_the_origin() {
         d.transform = Mat4::from_translation(offset) * d.transform;
     }
     check("far-from-origin", &frame);
+}
+
+#[test]
+fn tile_lists_hold_every_light_of_their_pixels_and_few_more() {
+    // The floor alone, seen at a grazing angle far away: each tile's list against the lights
+    // that reach the floor points of its pixel centres (found by casting each pixel's ray).
+    let mut seed = 0x5eed_0001;
+    let lights = scattered(1000, &mut seed);
+    let mut frame = scene(lights.clone(), 320, 180);
+    frame.draws.truncate(1);
+    let Some(mut gpu) = common::gpu("tile-lists") else { return };
+    gpu.render(&frame).expect("render");
+    let got = gpu.last_tile_lights().expect("read back the lists").expect("a frame with ranged lights culls");
+    let (w, h) = (frame.output.width, frame.output.height);
+    let inv = frame.camera.view_projection(w as f32 / h as f32).inverse();
+    let tile = 16;
+    let (tx, ty) = got.tiles;
+    assert_eq!((tx, ty), (w.div_ceil(tile), h.div_ceil(tile)));
+    let mut exact = vec![std::collections::BTreeSet::new(); (tx * ty) as usize];
+    for y in 0..h {
+        for x in 0..w {
+            let ndc = Vec3::new((x as f32 + 0.5) / w as f32 * 2.0 - 1.0, 1.0 - (y as f32 + 0.5) / h as f32 * 2.0, 0.0);
+            let (a, b) = (inv.project_point3(ndc), inv.project_point3(ndc.with_z(1.0)));
+            let s = a.y / (a.y - b.y);
+            let p = a + (b - a) * s;
+            if !(s > 0.0 && p.x.abs() < 20.0 && p.z.abs() < 20.0) {
+                continue;
+            }
+            let t = &mut exact[((y / tile) * tx + x / tile) as usize];
+            for (i, l) in lights.iter().enumerate() {
+                if (l.position().unwrap() - p).length() < 2.2 * 0.999 {
+                    t.insert(i);
+                }
+            }
+        }
+    }
+    let mut sums = (0usize, 0usize);
+    for (i, (count, exact)) in got.counts.iter().zip(&exact).enumerate() {
+        let count = count.expect("no tile overflows") as usize;
+        assert!(count >= exact.len(), "tile {i}: {count} lights listed, {} reach its pixels", exact.len());
+        sums = (sums.0 + count, sums.1 + exact.len());
+    }
+    let ratio = sums.0 as f64 / sums.1 as f64;
+    println!(
+        "tile lists: {:.2} lights on average, {:.2} reach the pixels ({ratio:.3}×)",
+        got.mean(),
+        sums.1 as f64 / got.counts.len() as f64
+    );
+    // Measured on lavapipe: 1.13; 1.37 without the sub-frustum's box, 2.4 without the depths.
+    assert!(ratio < 1.25, "the lists hold {ratio:.2} times the lights that reach their pixels");
 }

@@ -106,6 +106,17 @@ pub fn reference(case: &Case) -> Vec<TermsF64> {
 
 /// Shades `points` with the batch entry point at `level`; returns the summed colours.
 pub fn batch(lighting: &Lighting, level: SimdLevel, points: &[Point], surface: &Surface) -> Vec<Vec3> {
+    batch_of(lighting, None, level, points, surface)
+}
+
+/// [`batch`] with only the lights `keep` lists (`Lighting::shade_batch_subset`), or all.
+pub fn batch_of(
+    lighting: &Lighting,
+    keep: Option<&[u32]>,
+    level: SimdLevel,
+    points: &[Point],
+    surface: &Surface,
+) -> Vec<Vec3> {
     let col = |f: &dyn Fn(&Point) -> f32| points.iter().map(f).collect::<Vec<f32>>();
     let (px, py, pz) = (col(&|p| p.position.x), col(&|p| p.position.y), col(&|p| p.position.z));
     let (nx, ny, nz) = (col(&|p| p.normal.x), col(&|p| p.normal.y), col(&|p| p.normal.z));
@@ -119,7 +130,12 @@ pub fn batch(lighting: &Lighting, level: SimdLevel, points: &[Point], surface: &
         emissive_tint: None,
     };
     let (mut r, mut g, mut b) = (vec![0.0; points.len()], vec![0.0; points.len()], vec![0.0; points.len()]);
-    lighting.shade_batch(level, &input, surface, [&mut r, &mut g, &mut b]).expect("equal lengths");
+    let out = [&mut r[..], &mut g[..], &mut b[..]];
+    match keep {
+        None => lighting.shade_batch(level, &input, surface, out),
+        Some(keep) => lighting.shade_batch_subset(level, keep, &input, surface, out),
+    }
+    .expect("equal lengths");
     (0..points.len()).map(|i| Vec3::new(r[i], g[i], b[i])).collect()
 }
 
