@@ -37,8 +37,10 @@
 //!      textured triangle also the texture coordinates, their screen derivatives and the
 //!      texels, lane by lane;
 //!    - *shading*: per 16×16 block, the lights that may reach it are culled (by range, spot
-//!      cone and facing; see `lights.rs`), and runs of rows are lit in one
-//!      [`lighting_math::Lighting::shade_batch`] call per material, straight from the buffers;
+//!      cone and facing; see `lights.rs`) into a list of their indices, and runs of rows are lit
+//!      in one [`lighting_math::Lighting::shade_batch_subset`] call per material (or
+//!      [`lighting_math::Lighting::shade_batch`] where every light may reach), straight from
+//!      the buffers, no light copied;
 //!    - *encoding*: RGBA8 (and the extras asked for) written straight from the tile.
 //!
 //! The stages' times and counts of the last frame are in [`Renderer::last_stats`].

@@ -254,9 +254,9 @@ pub(crate) fn render_frame(
     if buf.scratch.len() < threads {
         buf.scratch.resize_with(threads, || Mutex::new(TileScratch::default()));
     }
-    // Every thread's culled lighting is forgotten (it held the last frame's lights), with room
-    // to cull every light of this one (a thread may meet its first tile in any frame). Within
-    // the frame it stays valid from tile to tile.
+    // Every thread's culled lights are forgotten (they were the last frame's), with room to cull
+    // every light of this one (a thread may meet its first tile in any frame). Within the frame
+    // they stay valid from tile to tile.
     for s in &mut buf.scratch {
         let TileScratch { culler, tile_culler, tile_lighting, .. } = s.get_mut().unwrap_or_else(|e| e.into_inner());
         culler.reset(frame.lights.len());
