@@ -15,14 +15,24 @@
 // where it reaches no pixel, never left out where it reaches one. Every other light (ambient,
 // directional, unranged) comes with a negative radius and is in every tile's list.
 //
+// Two dispatches: `cs_coarse` first tests every light against each coarse tile of COARSE ×
+// COARSE tiles (the same tests, on its pixels and depths) into `coarse_lights`; `cs_cull` then
+// tests, for each tile, only its coarse tile's lights (every light where that list overflowed).
+// A tile's pixels, depths and box lie within its coarse tile's, so the coarse list holds every
+// light the tile's own test keeps, and the tile's list keeps the lights' order.
+//
 // Layout of `tile_lights`, per tile: the count, then up to TILE_MAX indices. A tile with more
 // lights than that stores TILE_OVERFLOW as its count and its pixels loop the full list.
+// `coarse_lights` likewise, with COARSE_MAX indices per coarse tile.
 
 const TILE_SIZE: u32 = 16u;
 const TILE_MAX: u32 = 256u;
 const TILE_STRIDE: u32 = 257u;
 const TILE_OVERFLOW: u32 = 0xffffffffu;
 const GROUP: u32 = 64u;
+const COARSE: u32 = 4u;
+const COARSE_MAX: u32 = 1024u;
+const COARSE_STRIDE: u32 = 1025u;
 
 // Mirrors `render_wgpu::cull::CullRaw`.
 struct CullU {
@@ -42,6 +52,9 @@ struct CullU {
     // View distance t = −z from a depth d: t = depth_b / (d + depth_a) (glam's perspective_rh).
     depth_a: f32,
     depth_b: f32,
+    // Coarse tiles across and down.
+    coarse_x: u32,
+    coarse_y: u32,
 }
 
 @group(0) @binding(0) var<uniform> params: CullU;
@@ -50,11 +63,14 @@ struct CullU {
 @group(0) @binding(2) var<storage, read_write> tile_lights: array<u32>;
 // The depth pre-pass's depths (1 where no Phong pixel is).
 @group(0) @binding(3) var depth: texture_depth_2d;
+@group(0) @binding(4) var<storage, read_write> coarse_lights: array<u32>;
 var<workgroup> depth_lo: atomic<u32>;
 var<workgroup> depth_hi: atomic<u32>;
 
 // The current batch's kept lights, one bit per thread.
 var<workgroup> marks: array<atomic<u32>, 2>;
+// The length of the coarse list a tile tests (read once for the workgroup).
+var<workgroup> coarse_count: u32;
 
 // The sphere lies wholly on the negative side of the plane through the eye with normal `n`.
 // NaN never culls.
@@ -99,22 +115,23 @@ fn distance_of(d: f32) -> f32 {
     return params.depth_b / (d + params.depth_a);
 }
 
-// The least and greatest depth below 1 among the tile's pixels (each thread reads 4 of them),
-// as view distances widened by the margin; an empty range where the tile has none.
-fn tile_distances(tile: vec2<u32>, tid: u32) -> vec2<f32> {
+// The least and greatest depth below 1 among the `side` × `side` pixels from `px0` (each thread
+// reads every GROUP-th of them), as view distances widened by the margin; an empty range where
+// there is none.
+fn tile_distances(px0: vec2<u32>, side: u32, tid: u32) -> vec2<f32> {
     if tid == 0u {
         atomicStore(&depth_lo, 0x7f800000u);
         atomicStore(&depth_hi, 0u);
     }
     workgroupBarrier();
     let size = textureDimensions(depth);
-    let y = min(tile.y * TILE_SIZE + tid / 4u, size.y - 1u);
-    // This thread's 4 pixels first (clamped into the image: a repeated pixel changes no bound),
+    // This thread's pixels first (clamped into the image: a repeated pixel changes no bound),
     // then one atomic each for the workgroup. Depths are in [0, 1]: their bits order as they do.
     var lo = 0x7f800000u;
     var hi = 0u;
-    for (var k = 0u; k < 4u; k = k + 1u) {
-        let x = min(tile.x * TILE_SIZE + (tid % 4u) * 4u + k, size.x - 1u);
+    for (var k = tid; k < side * side; k = k + GROUP) {
+        let x = min(px0.x + k % side, size.x - 1u);
+        let y = min(px0.y + k / side, size.y - 1u);
         let d = textureLoad(depth, vec2<u32>(x, y), 0);
         let b = bitcast<u32>(max(d, 0.0));
         lo = select(lo, min(lo, b), d < 1.0);
@@ -140,25 +157,29 @@ fn tile_distances(tile: vec2<u32>, tid: u32) -> vec2<f32> {
     return vec2<f32>(max(t_lo, params.near * (1.0 - m)), select(params.far, t_hi, t_hi < params.far));
 }
 
-@compute @workgroup_size(64)
-fn cs_cull(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) tid: u32) {
-    let tile = wg.y * params.tiles_x + wg.x;
-    let base = tile * TILE_STRIDE;
-    // The tile's pixels, a pixel wider on every side.
-    let lo = vec2<f32>(f32(wg.x * TILE_SIZE), f32(wg.y * TILE_SIZE)) - vec2<f32>(1.0);
-    let hi = lo + vec2<f32>(f32(TILE_SIZE + 2u));
-    let t = tile_distances(wg.xy, tid);
-    // Each batch of GROUP lights: every thread tests one and marks it in a 64-bit mask; each
-    // kept light's slot is the count so far plus the marks below its own, so the list keeps the
-    // lights' order, and every thread writes at most one entry (no thread appends serially).
+// Tests `n` lights against the pixels [lo, hi] between the distances `t`, in batches of GROUP:
+// light k is `k` itself (`from_coarse` false) or entry k of the coarse list at `src`. Every
+// thread tests one light a batch and marks it in a 64-bit mask; each kept light's slot is the
+// count so far plus the marks below its own, so the list keeps the lights' order and every
+// thread writes at most one entry (no thread appends serially). The kept indices go to the
+// list at `dst` (of `tile_lights`, or of `coarse_lights` when `to_coarse`), up to `max`;
+// returns how many were kept. `n` is uniform across the workgroup.
+fn cull_lights(
+    n: u32, from_coarse: bool, src: u32, to_coarse: bool, dst: u32, max: u32,
+    lo: vec2<f32>, hi: vec2<f32>, t: vec2<f32>, tid: u32,
+) -> u32 {
     var count = 0u;
-    for (var first = 0u; first < params.light_count; first = first + GROUP) {
+    for (var first = 0u; first < n; first = first + GROUP) {
         if tid < 2u {
             atomicStore(&marks[tid], 0u);
         }
         workgroupBarrier();
-        let i = first + tid;
-        let kept = i < params.light_count && touches(spheres[i], lo, hi, t);
+        let k = first + tid;
+        var i = k;
+        if from_coarse && k < n {
+            i = coarse_lights[src + 1u + k];
+        }
+        let kept = k < n && touches(spheres[i], lo, hi, t);
         if kept {
             atomicOr(&marks[tid / 32u], 1u << (tid % 32u));
         }
@@ -169,12 +190,55 @@ fn cs_cull(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index
         let below_low = countOneBits(m0 & ((1u << tid) - 1u));
         let below_high = countOneBits(m0) + countOneBits(m1 & ((1u << (tid - 32u)) - 1u));
         let slot = count + select(below_low, below_high, tid >= 32u);
-        if kept && slot < TILE_MAX {
-            tile_lights[base + 1u + slot] = i;
+        if kept && slot < max {
+            if to_coarse {
+                coarse_lights[dst + 1u + slot] = i;
+            } else {
+                tile_lights[dst + 1u + slot] = i;
+            }
         }
         count = count + countOneBits(m0) + countOneBits(m1);
         // Every thread has read the marks before the next batch clears them.
         workgroupBarrier();
+    }
+    return count;
+}
+
+// The pixels of `side` × `side` from `px0`, a pixel wider on every side.
+fn pixel_bounds(px0: vec2<u32>, side: u32) -> array<vec2<f32>, 2> {
+    let lo = vec2<f32>(px0) - vec2<f32>(1.0);
+    return array<vec2<f32>, 2>(lo, lo + vec2<f32>(f32(side + 2u)));
+}
+
+@compute @workgroup_size(64)
+fn cs_coarse(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) tid: u32) {
+    let base = (wg.y * params.coarse_x + wg.x) * COARSE_STRIDE;
+    let side = TILE_SIZE * COARSE;
+    let px0 = wg.xy * side;
+    let b = pixel_bounds(px0, side);
+    let t = tile_distances(px0, side, tid);
+    let count = cull_lights(params.light_count, false, 0u, true, base, COARSE_MAX, b[0], b[1], t, tid);
+    if tid == 0u {
+        coarse_lights[base] = select(count, TILE_OVERFLOW, count > COARSE_MAX);
+    }
+}
+
+@compute @workgroup_size(64)
+fn cs_cull(@builtin(workgroup_id) wg: vec3<u32>, @builtin(local_invocation_index) tid: u32) {
+    let base = (wg.y * params.tiles_x + wg.x) * TILE_STRIDE;
+    let coarse = ((wg.y / COARSE) * params.coarse_x + wg.x / COARSE) * COARSE_STRIDE;
+    let px0 = wg.xy * TILE_SIZE;
+    let b = pixel_bounds(px0, TILE_SIZE);
+    let t = tile_distances(px0, TILE_SIZE, tid);
+    if tid == 0u {
+        coarse_count = coarse_lights[coarse];
+    }
+    let n = workgroupUniformLoad(&coarse_count);
+    var count = 0u;
+    if n == TILE_OVERFLOW {
+        count = cull_lights(params.light_count, false, 0u, false, base, TILE_MAX, b[0], b[1], t, tid);
+    } else {
+        count = cull_lights(n, true, coarse, false, base, TILE_MAX, b[0], b[1], t, tid);
     }
     if tid == 0u {
         tile_lights[base] = select(count, TILE_OVERFLOW, count > TILE_MAX);

@@ -8,7 +8,11 @@
 //! left in the tile (widened by [`depth_to_distance`]'s margin; a tile without a Phong pixel gets
 //! an empty list): its four side planes, its near and far distances, and the view-space box
 //! around it (the planes alone keep the spheres that pass only near the sub-frustum's corners,
-//! which a narrow tile has many of). A frame whose cullable lights all reach the whole box of its Phong vertices
+//! which a narrow tile has many of). The lights are tested in two dispatches: first against each
+//! coarse tile of [`COARSE`] × [`COARSE`] tiles (its pixels and depths, with the same tests),
+//! then each tile against its coarse tile's list only (1,000 lights: a few dozen tests per tile
+//! instead of 1,000; a coarse tile with more than 1,024 lights has its tiles test every light).
+//! A frame whose cullable lights all reach the whole box of its Phong vertices
 //! gets no culling pass at all. Ambient, directional and unranged lights, and any
 //! light with a non-finite position, range or colour, are in every tile's list. The lists keep
 //! the lights' order, so a pixel sums the same non-zero terms in the same order as with the full
@@ -81,6 +85,10 @@ pub(crate) const TILE_SIZE: u32 = 16;
 pub(crate) const TILE_MAX: u32 = 256;
 /// The count of a tile whose lights overflowed its list (`TILE_OVERFLOW`).
 pub(crate) const TILE_OVERFLOW: u32 = u32::MAX;
+/// Tiles per side of a coarse tile, culled first (`COARSE`).
+pub(crate) const COARSE: u32 = 4;
+/// `u32`s per coarse tile: the count, then up to 1,024 indices (`COARSE_STRIDE`).
+pub(crate) const COARSE_STRIDE: u64 = 1025;
 /// `u32`s per tile: the count, then the indices (`TILE_STRIDE`).
 pub(crate) const TILE_STRIDE: u64 = TILE_MAX as u64 + 1;
 
@@ -105,12 +113,16 @@ pub(crate) struct CullRaw {
     far: f32,
     depth_a: f32,
     depth_b: f32,
+    coarse_x: u32,
+    coarse_y: u32,
 }
 
 /// What one frame's culling pass needs.
 #[derive(Debug)]
 pub(crate) struct CullPlan {
     pub tiles: (u32, u32),
+    /// Coarse tiles (of [`COARSE`] × [`COARSE`] tiles) across and down.
+    coarse: (u32, u32),
     raw: CullRaw,
     spheres: Vec<[f32; 4]>,
 }
@@ -206,10 +218,15 @@ pub(crate) fn plan(frame: &Frame, limits: &wgpu::Limits) -> Option<CullPlan> {
     let (w, h) = (frame.output.width, frame.output.height);
     let tiles = (w.div_ceil(TILE_SIZE), h.div_ceil(TILE_SIZE));
     let max_groups = limits.max_compute_workgroups_per_dimension;
+    let coarse = (tiles.0.div_ceil(COARSE), tiles.1.div_ceil(COARSE));
     let bytes = u64::from(tiles.0) * u64::from(tiles.1) * TILE_STRIDE * 4;
+    let coarse_bytes = u64::from(coarse.0) * u64::from(coarse.1) * COARSE_STRIDE * 4;
     let max_bytes = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
     let max_spheres = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
-    if tiles.0 == 0 || tiles.1 == 0 || tiles.0 > max_groups || tiles.1 > max_groups || bytes > max_bytes {
+    if tiles.0 == 0 || tiles.1 == 0 || tiles.0 > max_groups || tiles.1 > max_groups {
+        return None;
+    }
+    if bytes > max_bytes || coarse_bytes > max_bytes {
         return None;
     }
     if spheres.len() as u64 * 16 > max_spheres {
@@ -229,8 +246,10 @@ pub(crate) fn plan(frame: &Frame, limits: &wgpu::Limits) -> Option<CullPlan> {
         depth_a,
         depth_b,
         depth_margin,
+        coarse_x: coarse.0,
+        coarse_y: coarse.1,
     };
-    Some(CullPlan { tiles, raw, spheres })
+    Some(CullPlan { tiles, coarse, raw, spheres })
 }
 
 /// How cull.wgsl turns a depth d of glam's `perspective_rh` (0 at `near`, 1 at `far`) back into
@@ -249,14 +268,27 @@ fn depth_to_distance(near: f32, far: f32) -> (f32, f32, f32) {
     if usable { (a as f32, b as f32, margin as f32) } else { (0.0, 0.0, -1.0) }
 }
 
-/// The culling pipeline and its buffers, built on the first frame that culls.
+/// The culling pipelines (coarse, then per tile) and their buffers, built on the first frame
+/// that culls.
 #[derive(Debug)]
 pub(crate) struct CullPass {
     layout: wgpu::BindGroupLayout,
+    coarse_pipeline: wgpu::ComputePipeline,
     pipeline: wgpu::ComputePipeline,
     params: wgpu::Buffer,
     spheres: wgpu::Buffer,
     sphere_capacity: u64,
+    /// The coarse lists, and how many coarse tiles they hold.
+    coarse: wgpu::Buffer,
+    coarse_capacity: u64,
+    /// The coarse tiles of the last [`CullPass::write`].
+    coarse_tiles: (u32, u32),
+}
+
+/// The largest storage binding `device` allows, in bytes.
+fn max_binding(device: &wgpu::Device) -> u64 {
+    let limits = device.limits();
+    limits.max_storage_buffer_binding_size.min(limits.max_buffer_size)
 }
 
 fn entry(binding: u32, ty: wgpu::BufferBindingType, min: u64) -> wgpu::BindGroupLayoutEntry {
@@ -287,6 +319,7 @@ impl CullPass {
                     },
                     count: None,
                 },
+                entry(4, storage(false), 4),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -295,17 +328,31 @@ impl CullPass {
             immediate_size: 0,
         });
         let module = crate::shaders::module(device, "kappa light culling", crate::shaders::CULL_WGSL.to_string());
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("cs_cull"),
-            layout: Some(&pipeline_layout),
-            module: &module,
-            entry_point: Some("cs_cull"),
-            compilation_options: Default::default(),
-            cache: None,
-        });
+        let pipeline_of = |entry: &str| {
+            device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some(entry),
+                layout: Some(&pipeline_layout),
+                module: &module,
+                entry_point: Some(entry),
+                compilation_options: Default::default(),
+                cache: None,
+            })
+        };
+        let (coarse_pipeline, pipeline) = (pipeline_of("cs_coarse"), pipeline_of("cs_cull"));
         let params = buffer(device, "kappa light culling", size_of::<CullRaw>() as u64, wgpu::BufferUsages::UNIFORM);
         let spheres = buffer(device, "kappa light spheres", 16, wgpu::BufferUsages::STORAGE);
-        CullPass { layout, pipeline, params, spheres, sphere_capacity: 1 }
+        let coarse = buffer(device, "kappa coarse light tiles", COARSE_STRIDE * 4, wgpu::BufferUsages::STORAGE);
+        CullPass {
+            layout,
+            coarse_pipeline,
+            pipeline,
+            params,
+            spheres,
+            sphere_capacity: 1,
+            coarse,
+            coarse_capacity: 1,
+            coarse_tiles: (0, 0),
+        }
     }
 
     /// Uploads `plan`.
@@ -318,6 +365,16 @@ impl CullPass {
             self.spheres = buffer(device, "kappa light spheres", capacity * 16, wgpu::BufferUsages::STORAGE);
             self.sphere_capacity = capacity;
         }
+        let coarse = u64::from(plan.coarse.0) * u64::from(plan.coarse.1);
+        if coarse > self.coarse_capacity {
+            // `plan` checked that the lists fit one binding.
+            let capacity = coarse.next_power_of_two().max(coarse);
+            let capacity = if capacity * COARSE_STRIDE * 4 > max_binding(device) { coarse } else { capacity };
+            self.coarse =
+                buffer(device, "kappa coarse light tiles", capacity * COARSE_STRIDE * 4, wgpu::BufferUsages::STORAGE);
+            self.coarse_capacity = capacity;
+        }
+        self.coarse_tiles = plan.coarse;
         queue.write_buffer(&self.params, 0, bytemuck::bytes_of(&plan.raw));
         queue.write_buffer(&self.spheres, 0, bytemuck::cast_slice(&plan.spheres));
         Ok(())
@@ -342,15 +399,20 @@ impl CullPass {
                 wgpu::BindGroupEntry { binding: 1, resource: self.spheres.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: lists.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 3, resource: wgpu::BindingResource::TextureView(depth) },
+                wgpu::BindGroupEntry { binding: 4, resource: self.coarse.as_entire_binding() },
             ],
         });
-        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
-            label: Some("kappa light culling"),
-            timestamp_writes: None,
-        });
-        pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &group, &[]);
-        pass.dispatch_workgroups(tiles.0, tiles.1, 1);
+        // Two passes: the coarse lists are complete before any tile reads them.
+        for (label, pipeline, (x, y)) in [
+            ("kappa coarse light culling", &self.coarse_pipeline, self.coarse_tiles),
+            ("kappa light culling", &self.pipeline, tiles),
+        ] {
+            let mut pass =
+                encoder.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(label), timestamp_writes: None });
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, &group, &[]);
+            pass.dispatch_workgroups(x, y, 1);
+        }
     }
 }
 

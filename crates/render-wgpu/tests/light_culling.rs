@@ -1,6 +1,7 @@
 //! Light culling per screen tile (the compute pass before the render pass): a frame with about a
 //! thousand ranged lights, a handful of which reach each pixel, renders as raster-cpu renders it
-//! and as the same frame with culling off; so does a frame whose lights overflow a tile's list.
+//! and as the same frame with culling off; so does a frame whose lights overflow a tile's list,
+//! or a coarse tile's.
 //! The lists hold every light that reaches a pixel of their tile, and few others.
 
 mod common;
@@ -165,6 +166,21 @@ fn an_overflowing_tile_falls_back_to_every_light() {
         lights.push(ranged(Light::point(p, colour(&mut seed), 0.01), 3.0));
     }
     check("overflow", &scene(lights, 128, 96));
+}
+
+#[test]
+fn an_overflowing_coarse_tile_falls_back_to_every_light() {
+    // More lights than a coarse tile's list holds (1,024), all over one small patch of the
+    // floor, beside the scattered ones: its tiles test every light of the frame instead.
+    let mut seed = 0xc0a5_e001;
+    let mut lights = scattered(200, &mut seed);
+    for _ in 0..1100 {
+        // Within one coarse tile of the 128 × 96 picture: away from its middle column and the
+        // row 64 pixels down, where its coarse tiles meet.
+        let p = Vec3::new(rand(&mut seed) - 3.5, 0.2, rand(&mut seed) - 3.5);
+        lights.push(ranged(Light::point(p, colour(&mut seed), 0.02), 0.4));
+    }
+    check("coarse-overflow", &scene(lights, 128, 96));
 }
 
 #[test]
