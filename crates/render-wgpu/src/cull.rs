@@ -21,6 +21,7 @@
 
 use crate::GpuError;
 use crate::frame_data::buffer;
+use crate::meshes::MeshCache;
 use bytemuck::{Pod, Zeroable};
 use glam::DVec3;
 use lighting_math::Light;
@@ -152,18 +153,12 @@ fn sphere(light: &Light, view: &glam::DMat4) -> [f32; 4] {
 }
 
 /// The world-space box around every vertex of the frame's Phong draws (the only ones whose
-/// pixels read the tile lists); `None` when there is no such vertex or a corner is not finite.
-fn phong_bounds(frame: &Frame) -> Option<(DVec3, DVec3)> {
+/// pixels read the tile lists), from each mesh's box (kept by `meshes` for an uploaded mesh);
+/// `None` when there is no such vertex or a corner is not finite.
+fn phong_bounds(frame: &Frame, meshes: &MeshCache) -> Option<(DVec3, DVec3)> {
     let (mut lo, mut hi) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
     for d in frame.draws.iter().filter(|d| d.shading == material::ShadingMode::Phong) {
-        let (mut mlo, mut mhi) = (glam::Vec3::INFINITY, glam::Vec3::NEG_INFINITY);
-        for p in &d.mesh.positions {
-            mlo = mlo.min(*p);
-            mhi = mhi.max(*p);
-        }
-        if mlo.cmpgt(mhi).any() {
-            continue;
-        }
+        let Some((mlo, mhi)) = meshes.bounds(&d.mesh) else { continue };
         let m = d.transform.as_dmat4();
         for c in corners(mlo.as_dvec3(), mhi.as_dvec3()) {
             let w = m.transform_point3(c);
@@ -199,11 +194,11 @@ fn corners(lo: DVec3, hi: DVec3) -> [DVec3; 8] {
 /// The culling pass `frame` needs: none when it has no light to cull, when every light it
 /// could cull reaches every Phong vertex's box, or when its tile lists would not fit in one
 /// storage buffer binding (every pixel then loops the full list).
-pub(crate) fn plan(frame: &Frame, limits: &wgpu::Limits) -> Option<CullPlan> {
+pub(crate) fn plan(frame: &Frame, limits: &wgpu::Limits, meshes: &MeshCache) -> Option<CullPlan> {
     if !frame.lights.iter().any(|l| l.range().is_some()) {
         return None;
     }
-    if phong_bounds(frame).is_none_or(|b| culling_keeps_every_light(frame, b)) {
+    if phong_bounds(frame, meshes).is_none_or(|b| culling_keeps_every_light(frame, b)) {
         return None;
     }
     let space = EyeSpace::of(&frame.camera);
@@ -469,19 +464,19 @@ mod tests {
         let limits = wgpu::Limits::default();
         // Lights whose ranges hold the whole floor: culling could leave none out.
         let wide = frame(vec![lamp(Vec3::new(0.0, 1.0, 0.0), 100.0), lamp(Vec3::new(4.0, 1.0, 4.0), 50.0)]);
-        assert!(plan(&wide, &limits).is_none());
+        assert!(plan(&wide, &limits, &MeshCache::default()).is_none());
         // One that reaches only part of it: culled, every light in the plan.
         let short = frame(vec![lamp(Vec3::new(0.0, 1.0, 0.0), 100.0), lamp(Vec3::new(4.0, 1.0, 4.0), 2.0)]);
-        let p = plan(&short, &limits).expect("a plan");
+        let p = plan(&short, &limits, &MeshCache::default()).expect("a plan");
         assert_eq!(p.spheres.len(), 2);
         // A range just short of the farthest corner (√(9² + 1² + 9²) ≈ 12.77 from (4, 1, 4)).
         let almost = frame(vec![lamp(Vec3::new(4.0, 1.0, 4.0), 12.7)]);
-        assert!(plan(&almost, &limits).is_some());
+        assert!(plan(&almost, &limits, &MeshCache::default()).is_some());
         let enough = frame(vec![lamp(Vec3::new(4.0, 1.0, 4.0), 12.8)]);
-        assert!(plan(&enough, &limits).is_none());
+        assert!(plan(&enough, &limits, &MeshCache::default()).is_none());
         // No Phong draw: nothing reads the lists.
         let mut gouraud = short;
         gouraud.draws[0].shading = ShadingMode::Gouraud;
-        assert!(plan(&gouraud, &limits).is_none());
+        assert!(plan(&gouraud, &limits, &MeshCache::default()).is_none());
     }
 }

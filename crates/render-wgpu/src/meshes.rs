@@ -10,6 +10,7 @@
 //! first needs it, never for a mesh that only untextured draws use.
 
 use crate::GpuError;
+use glam::Vec3;
 use material::Mesh;
 use std::collections::HashMap;
 use std::sync::{Arc, Weak};
@@ -89,6 +90,19 @@ pub(crate) struct TexturedPart {
 #[derive(Debug)]
 pub(crate) struct MeshBuffers {
     pub parts: Vec<MeshPart>,
+    /// The box of its positions ([`local_bounds`]), kept for light culling.
+    bounds: Option<(Vec3, Vec3)>,
+}
+
+/// The model-space box around `mesh`'s finite positions; `None` when it has none. (It only
+/// decides whether a frame's light culling could leave a light out: see `cull::plan`.)
+pub(crate) fn local_bounds(mesh: &Mesh) -> Option<(Vec3, Vec3)> {
+    let (mut lo, mut hi) = (Vec3::INFINITY, Vec3::NEG_INFINITY);
+    for p in mesh.positions.iter().filter(|p| p.is_finite()) {
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    lo.cmple(hi).all().then_some((lo, hi))
 }
 
 #[derive(Debug)]
@@ -153,6 +167,14 @@ impl MeshCache {
         }
     }
 
+    /// [`local_bounds`] of `mesh`: kept from its upload when it is cached, else computed.
+    pub fn bounds(&self, mesh: &Arc<Mesh>) -> Option<(Vec3, Vec3)> {
+        match self.entries.get(&key(mesh)) {
+            Some(e) if e.mesh.upgrade().is_some_and(|m| Arc::ptr_eq(&m, mesh)) => e.buffers.bounds,
+            _ => local_bounds(mesh),
+        }
+    }
+
     pub fn get(&self, mesh: &Arc<Mesh>) -> Option<&MeshBuffers> {
         self.entries.get(&key(mesh)).map(|e| &e.buffers)
     }
@@ -191,7 +213,7 @@ fn upload(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, mesh: &Mesh) ->
         let all: Vec<u32> = (0..mesh.positions.len() as u32).collect();
         let mut part = upload_part(device, layout, mesh, &all, &mesh.indices)?;
         part.subset = None;
-        return Ok(MeshBuffers { parts: vec![part] });
+        return Ok(MeshBuffers { parts: vec![part], bounds: local_bounds(mesh) });
     }
     let max_vertices = (limit / (FLOATS_PER_VERTEX as u64 * 4)).max(3) as usize;
     let max_indices = ((limit / 4) as usize / 3 * 3).max(3);
@@ -199,7 +221,7 @@ fn upload(device: &wgpu::Device, layout: &wgpu::BindGroupLayout, mesh: &Mesh) ->
         .into_iter()
         .map(|(vertices, indices)| upload_part(device, layout, mesh, &vertices, &indices))
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(MeshBuffers { parts })
+    Ok(MeshBuffers { parts, bounds: local_bounds(mesh) })
 }
 
 /// Splits a mesh's triangles, in order, into parts of at most `max_vertices` distinct vertices
@@ -333,7 +355,22 @@ fn upload_tangents(device: &wgpu::Device, mesh: &Mesh, subset: Option<&[u32]>) -
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::Vec3;
+
+    #[test]
+    fn a_mesh_box_holds_its_finite_positions_and_an_empty_mesh_has_none() {
+        let mut mesh = material::shapes::uv_sphere(2.0, 16, 8);
+        let (lo, hi) = local_bounds(&mesh).expect("a box");
+        assert!(lo.abs_diff_eq(Vec3::splat(-2.0), 1e-5) && hi.abs_diff_eq(Vec3::splat(2.0), 1e-5), "{lo} {hi}");
+        mesh.positions.push(Vec3::new(f32::NAN, 9.0, 0.0));
+        mesh.positions.push(Vec3::new(0.0, f32::INFINITY, 0.0));
+        mesh.positions.push(Vec3::new(0.5, 0.5, 7.0));
+        assert_eq!(local_bounds(&mesh), Some((lo, hi.with_z(7.0))));
+        mesh.positions.clear();
+        assert_eq!(local_bounds(&mesh), None);
+        // Not uploaded: the cache computes it.
+        let mesh = Arc::new(material::shapes::uv_sphere(1.0, 8, 4));
+        assert_eq!(MeshCache::default().bounds(&mesh), local_bounds(&mesh));
+    }
 
     #[test]
     fn split_parts_keep_every_triangle_in_order_within_the_bounds() {

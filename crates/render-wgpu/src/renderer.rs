@@ -282,7 +282,7 @@ impl Renderer {
         // Only frames with Phong draws shade per pixel, the only path that reads tile lists.
         let per_pixel = frame.draws.iter().any(|d| d.shading == ShadingMode::Phong);
         let plan: Option<CullPlan> =
-            if self.cull_lights && per_pixel { crate::cull::plan(frame, &device.limits()) } else { None };
+            if self.cull_lights && per_pixel { crate::cull::plan(frame, &device.limits(), &self.meshes) } else { None };
         let tiles_x = plan.as_ref().map_or(0, |p| p.tiles.0);
         let used = self.data.write_frame(device, queue, &self.layouts, frame, mode, tiles_x)?;
         let lighting = self.specialise.then_some(used);
