@@ -20,8 +20,8 @@
 //! the full list, as does a frame whose lists would not fit in a storage buffer.
 
 use crate::GpuError;
-use crate::frame_data::buffer;
-use crate::meshes::MeshCache;
+use crate::frame_data::{buffer, grown};
+use crate::meshes::{MeshCache, storage_limit};
 use bytemuck::{Pod, Zeroable};
 use glam::DVec3;
 use lighting_math::Light;
@@ -45,8 +45,8 @@ impl TileLights {
 
     /// The mean list length over the tiles whose lists did not overflow (0 for none).
     pub fn mean(&self) -> f64 {
-        let kept: Vec<u32> = self.counts.iter().flatten().copied().collect();
-        if kept.is_empty() { 0.0 } else { kept.iter().map(|&c| c as f64).sum::<f64>() / kept.len() as f64 }
+        let (sum, n) = self.counts.iter().flatten().fold((0.0, 0usize), |(s, n), &c| (s + f64::from(c), n + 1));
+        if n == 0 { 0.0 } else { sum / n as f64 }
     }
 }
 
@@ -217,14 +217,13 @@ pub(crate) fn plan(frame: &Frame, limits: &wgpu::Limits, meshes: &MeshCache) -> 
     let bytes = u64::from(tiles.0) * u64::from(tiles.1) * TILE_STRIDE * 4;
     let coarse_bytes = u64::from(coarse.0) * u64::from(coarse.1) * COARSE_STRIDE * 4;
     let max_bytes = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
-    let max_spheres = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
     if tiles.0 == 0 || tiles.1 == 0 || tiles.0 > max_groups || tiles.1 > max_groups {
         return None;
     }
     if bytes > max_bytes || coarse_bytes > max_bytes {
         return None;
     }
-    if spheres.len() as u64 * 16 > max_spheres {
+    if spheres.len() as u64 * 16 > max_bytes {
         return None;
     }
     let proj = camera.projection(frame.output.aspect());
@@ -278,12 +277,6 @@ pub(crate) struct CullPass {
     coarse_capacity: u64,
     /// The coarse tiles of the last [`CullPass::write`].
     coarse_tiles: (u32, u32),
-}
-
-/// The largest storage binding `device` allows, in bytes.
-fn max_binding(device: &wgpu::Device) -> u64 {
-    let limits = device.limits();
-    limits.max_storage_buffer_binding_size.min(limits.max_buffer_size)
 }
 
 fn entry(binding: u32, ty: wgpu::BufferBindingType, min: u64) -> wgpu::BindGroupLayoutEntry {
@@ -354,17 +347,14 @@ impl CullPass {
     pub fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, plan: &CullPlan) -> Result<(), GpuError> {
         let needed = plan.spheres.len().max(1) as u64;
         if needed > self.sphere_capacity {
-            let limits = device.limits();
-            let max = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / 16;
-            let capacity = needed.next_power_of_two().min(max).max(needed);
+            let capacity = grown(needed, storage_limit(device) / 16);
             self.spheres = buffer(device, "kappa light spheres", capacity * 16, wgpu::BufferUsages::STORAGE);
             self.sphere_capacity = capacity;
         }
         let coarse = u64::from(plan.coarse.0) * u64::from(plan.coarse.1);
         if coarse > self.coarse_capacity {
             // `plan` checked that the lists fit one binding.
-            let capacity = coarse.next_power_of_two().max(coarse);
-            let capacity = if capacity * COARSE_STRIDE * 4 > max_binding(device) { coarse } else { capacity };
+            let capacity = grown(coarse, storage_limit(device) / (COARSE_STRIDE * 4));
             self.coarse =
                 buffer(device, "kappa coarse light tiles", capacity * COARSE_STRIDE * 4, wgpu::BufferUsages::STORAGE);
             self.coarse_capacity = capacity;

@@ -2,6 +2,7 @@
 
 use crate::GpuError;
 use crate::cull::TILE_STRIDE;
+use crate::meshes::storage_limit;
 
 /// The tile lists are written by the culling pass and read by the shading pass, and copied out
 /// only by [`crate::Renderer::last_tile_lights`].
@@ -119,6 +120,12 @@ pub(crate) fn buffer(device: &wgpu::Device, label: &str, size: u64, usage: wgpu:
         usage: usage | wgpu::BufferUsages::COPY_DST,
         mapped_at_creation: false,
     })
+}
+
+/// The capacity a growing buffer gets for `needed` items: the next power of two, but no more
+/// than `max` (what one binding holds) unless `needed` itself is more.
+pub(crate) fn grown(needed: u64, max: u64) -> u64 {
+    needed.next_power_of_two().min(max).max(needed)
 }
 
 /// The light buffer, for `capacity` lights (at least the uniform window's): storage, and its
@@ -257,10 +264,7 @@ impl FrameData {
         let needed = lights.len().max(1) as u64;
         check_storage(device, "light buffer (bytes)", needed * LIGHT_RAW_SIZE)?;
         if needed > self.light_capacity {
-            let capacity = needed.next_power_of_two().min(
-                device.limits().max_storage_buffer_binding_size.min(device.limits().max_buffer_size) / LIGHT_RAW_SIZE,
-            );
-            let capacity = capacity.max(needed);
+            let capacity = grown(needed, storage_limit(device) / LIGHT_RAW_SIZE);
             self.lights = light_buffer(device, capacity);
             self.light_capacity = capacity;
             self.frame_group = frame_group(device, layouts, &self.frame, &self.lights, &self.tiles);
@@ -276,9 +280,7 @@ impl FrameData {
     pub fn ensure_tiles(&mut self, device: &wgpu::Device, layouts: &Layouts, tiles: u64) -> &wgpu::Buffer {
         let needed = tiles.max(1);
         if needed > self.tile_capacity {
-            let limits = device.limits();
-            let max = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / (TILE_STRIDE * 4);
-            let capacity = needed.next_power_of_two().min(max).max(needed);
+            let capacity = grown(needed, storage_limit(device) / (TILE_STRIDE * 4));
             self.tiles = buffer(device, "kappa light tiles", capacity * TILE_STRIDE * 4, TILES_USAGE);
             self.tile_capacity = capacity;
             self.frame_group = frame_group(device, layouts, &self.frame, &self.lights, &self.tiles);
@@ -422,9 +424,7 @@ impl FrameData {
         let needed = slots.max(1);
         check_storage(device, "flat colours (bytes)", needed * FLAT_BYTES)?;
         if needed > self.flat_capacity {
-            let limits = device.limits();
-            let max = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / FLAT_BYTES;
-            let capacity = needed.next_power_of_two().min(max).max(needed);
+            let capacity = grown(needed, storage_limit(device) / FLAT_BYTES);
             self.flat = buffer(device, "kappa flat colours", capacity * FLAT_BYTES, wgpu::BufferUsages::STORAGE);
             self.flat_capacity = capacity;
             (self.flat_read_group, self.flat_write_group) = flat_groups(device, layouts, &self.flat);

@@ -200,7 +200,7 @@ pub(crate) fn check_storage(device: &wgpu::Device, what: &'static str, bytes: u6
 }
 
 /// The largest buffer the shaders can bind as storage.
-fn storage_limit(device: &wgpu::Device) -> u64 {
+pub(crate) fn storage_limit(device: &wgpu::Device) -> u64 {
     let limits = device.limits();
     limits.max_storage_buffer_binding_size.min(limits.max_buffer_size)
 }
