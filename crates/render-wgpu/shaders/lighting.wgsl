@@ -9,17 +9,19 @@
 // the cones prepared on the CPU in f64 (see `LightRaw::from_light`). Non-finite values are
 // detected from their bits, so the result does not depend on how a driver treats NaN and ∞.
 //
-// This file is concatenated in front of render.wgsl and shade.wgsl; it declares the light buffer
-// at @group(0) @binding(1), and its first UNIFORM_LIGHT_CAPACITY lights again as a uniform
-// array at @group(0) @binding(4) (the same buffer: frames with that few lights read them there,
-// as a uniform, which a driver can load once for a whole group of pixels; lavapipe loads storage
-// per pixel). Each includer defines `fn light_index(list: LightList, i: u32) -> u32`,
+// This file is concatenated in front of render.wgsl and shade.wgsl; it declares the lights twice:
+// as texels at @group(0) @binding(1) (render_wgpu's `light_texels`: six RGBA32F texels a light,
+// LIGHTS_PER_ROW lights a row), and as a uniform array of UNIFORM_LIGHT_CAPACITY lights at
+// @group(0) @binding(4). A frame's lights are in one of the two: the uniform window where a
+// specialised pipeline's frame has that few (UNIFORM_LIGHTS), else the texels (lavapipe gathers
+// texels and uniforms at an index that differs between pixels, but loads storage lane by lane
+// with a branch per lane). Each includer defines `fn light_index(list: LightList, i: u32) -> u32`,
 // the i-th light of a list: shade.wgsl has only full lists, render.wgsl also the per-tile lists
 // of the light-culling pass (cull.wgsl).
 
 // Pipeline specialisation (`render_wgpu::ShaderVariant`): what the frame's lights and the draw's
 // material can use, as override constants. The defaults give the generic shader (every feature
-// compiled in, every choice read from the frame at run time, the lights read from storage); a
+// compiled in, every choice read from the frame at run time, the lights read from texels); a
 // pipeline built for a frame sets to false what the frame does not use, so that its code is not
 // compiled at all: no attenuation or cone code for lights without them, no ambient sums where no
 // light has ambient colour, no specular code where the draw or every light has no specular
@@ -43,7 +45,8 @@ override SPECULAR_FORM: u32 = 2u;
 override VIEWER_FORM: u32 = 2u;
 // Two-sided lighting may be on (the frame's `two_sided` says whether it is).
 override MAY_TWO_SIDED: bool = true;
-// The frame's lights fit the uniform window (at most UNIFORM_LIGHT_CAPACITY): read them there.
+// The frame's lights fit the uniform window (at most UNIFORM_LIGHT_CAPACITY): read them there,
+// not from the texels.
 override UNIFORM_LIGHTS: bool = false;
 // Per-pixel lighting may read the per-tile light lists (the frame's `tiles_x` says whether it
 // does): false where the frame was not culled, so that every pixel loops the full list.
@@ -142,7 +145,10 @@ struct Unit {
     ok: bool,
 }
 
-@group(0) @binding(1) var<storage, read> lights: array<LightRaw>;
+@group(0) @binding(1) var light_texels: texture_2d<f32>;
+// Mirrors `render_wgpu::light_texels`: light i is the six texels (6·(i mod LIGHTS_PER_ROW) + j,
+// i / LIGHTS_PER_ROW), j = 0 … 5, the 24 words of its LightRaw in order.
+const LIGHTS_PER_ROW: u32 = 256u;
 // Mirrors `render_wgpu::raw::UNIFORM_LIGHT_CAPACITY`: 170 lights of 96 bytes, within WebGPU's
 // smallest uniform binding (16 KiB).
 const UNIFORM_LIGHT_CAPACITY: u32 = 170u;
@@ -153,7 +159,26 @@ fn light_at(i: u32) -> LightRaw {
     if UNIFORM_LIGHTS {
         return lights_u[min(i, UNIFORM_LIGHT_CAPACITY - 1u)];
     }
-    return lights[i];
+    let x = (i % LIGHTS_PER_ROW) * 6u;
+    let y = i / LIGHTS_PER_ROW;
+    let t0 = textureLoad(light_texels, vec2<u32>(x, y), 0);
+    let t1 = textureLoad(light_texels, vec2<u32>(x + 1u, y), 0);
+    let t2 = textureLoad(light_texels, vec2<u32>(x + 2u, y), 0);
+    let t3 = textureLoad(light_texels, vec2<u32>(x + 3u, y), 0);
+    let t4 = textureLoad(light_texels, vec2<u32>(x + 4u, y), 0);
+    let t5 = textureLoad(light_texels, vec2<u32>(x + 5u, y), 0);
+    return LightRaw(t0.xyz, bitcast<u32>(t0.w), t1.xyz, bitcast<u32>(t1.w), t2.xyz, bitcast<u32>(t2.w), t3.xyz, t3.w,
+        t4.xyz, t4.w, t5.x, t5.y, t5.z, t5.w);
+}
+
+// How many lights the frame's lights are read from: the uniform window's, or the texels'. Both
+// read the texels' size (at least LIGHTS_PER_ROW > UNIFORM_LIGHT_CAPACITY), which is not a
+// uniform: lavapipe (Mesa 22.3) inlines the values of uniforms that alone bound a loop, and so
+// re-creates the fragment shader for every draw (the light loop bounded by the frame's count and
+// a constant cost 5 % of a frame).
+fn light_capacity() -> u32 {
+    let texels = textureDimensions(light_texels).y * LIGHTS_PER_ROW;
+    return select(texels, min(texels, UNIFORM_LIGHT_CAPACITY), UNIFORM_LIGHTS);
 }
 
 // The lights a point sums, in ascending index order: every light of the buffer (tiled false), or
@@ -168,7 +193,7 @@ struct LightList {
 
 // Every light of the frame.
 fn full_list(sh: Shading) -> LightList {
-    return LightList(0u, min(sh.light_count, arrayLength(&lights)), false);
+    return LightList(0u, min(sh.light_count, light_capacity()), false);
 }
 
 // Neither NaN nor ±∞, from the bits.

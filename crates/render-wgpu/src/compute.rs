@@ -50,7 +50,7 @@ impl ShadePass {
             label: Some("kappa shade"),
             entries: &[
                 entry(0, wgpu::BufferBindingType::Uniform, size_of::<ComputeRaw>() as u64),
-                entry(1, storage(true), 0),
+                crate::layouts::light_texels(1, wgpu::ShaderStages::COMPUTE),
                 entry(2, storage(true), 0),
                 entry(3, storage(false), 0),
                 crate::layouts::uniform_lights(4, wgpu::ShaderStages::COMPUTE),
@@ -117,7 +117,8 @@ impl Renderer {
         let result_bytes = points.len() as u64 * size_of::<TermsRaw>() as u64;
         check_storage(device, "shade_points input (bytes)", points.len() as u64 * size_of::<PointRaw>() as u64)?;
         check_storage(device, "shade_points output (bytes)", result_bytes)?;
-        self.data.write_lights(device, &self.gpu.queue, &self.layouts, &to_raw(lights))?;
+        // The compute pipeline is the generic one: it reads the light texels.
+        self.data.write_lights(device, &self.gpu.queue, &self.layouts, &to_raw(lights), false)?;
         let pass = self.shade_pass.get_or_insert_with(|| ShadePass::new(device));
         let count = points.len() as u32;
         let uniform = ComputeRaw { shading: ShadingRaw::new(options, eye, lights.len() as u32), count, pad: [0; 3] };
@@ -137,18 +138,16 @@ impl Renderer {
         };
         let output = buffer("kappa shade results", wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
         let readback = buffer("kappa shade read-back", wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
+        let (window, texels) = self.data.lights();
         let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("kappa shade"),
             layout: &pass.layout,
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: crate::frame_data::storage_lights(&self.gpu.device, self.data.lights()),
-                },
+                wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(texels) },
                 wgpu::BindGroupEntry { binding: 2, resource: input.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 3, resource: output.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 4, resource: crate::frame_data::uniform_window(self.data.lights()) },
+                wgpu::BindGroupEntry { binding: 4, resource: window.as_entire_binding() },
             ],
         });
         let mut encoder = device.create_command_encoder(&Default::default());

@@ -59,6 +59,7 @@ impl Gpu {
         let (device, queue) = pollster::block_on(adapter.request_device(&desc)).map_err(|e| {
             GpuError::Device(format!("{} ({}): {e}", adapter.get_info().name, adapter.get_info().backend))
         })?;
+        crate::light_texels::check_device(&device)?;
         let sink = Arc::new(Mutex::new(Sink::default()));
         let errors = Arc::clone(&sink);
         device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| lock(&errors).errors.push(e.to_string())));

@@ -1,4 +1,5 @@
-//! Per-frame GPU data: the frame uniform, the light buffer and the per-draw uniforms.
+//! Per-frame GPU data: the frame uniform, the lights (uniform window and texels) and the per-draw
+//! uniforms.
 
 use crate::GpuError;
 use crate::cull::TILE_STRIDE;
@@ -8,10 +9,11 @@ use crate::meshes::storage_limit;
 /// only by [`crate::Renderer::last_tile_lights`].
 const TILES_USAGE: wgpu::BufferUsages = wgpu::BufferUsages::STORAGE.union(wgpu::BufferUsages::COPY_SRC);
 use crate::layouts::{Layouts, PipelineKey};
+use crate::light_texels::LightTexels;
 use crate::meshes::{MeshCache, check_storage};
 use crate::raw::{
-    DrawRaw, FrameRaw, LIGHT_RAW_SIZE, LightRaw, OutputMode, ShadingRaw, TexturesRaw, UNIFORM_LIGHT_CAPACITY, to_raw,
-    uses_normal_map,
+    DrawRaw, FrameRaw, LIGHT_RAW_SIZE, LightRaw, OutputMode, ShadingRaw, TexturesRaw, UNIFORM_LIGHT_CAPACITY,
+    fits_uniform_window, to_raw, uses_normal_map,
 };
 use crate::targets::align_up;
 use crate::texture_params::TextureParams;
@@ -64,12 +66,25 @@ const FLAT_BYTES: u64 = 32;
 /// Threads per workgroup of `cs_flat`.
 const FLAT_WORKGROUP: u64 = 64;
 
+/// How a frame is drawn, as far as its uniform and its lights are concerned.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FrameSetup {
+    /// How the fragment shaders write their colour.
+    pub mode: OutputMode,
+    /// The row length of the frame's tile light lists (0: none, every pixel loops every light).
+    pub tiles_x: u32,
+    /// Whether the frame's pipelines are specialised (else generic: they read the light texels).
+    pub specialised: bool,
+}
+
 /// Buffers that are rewritten every frame and grown when a frame needs more room.
 #[derive(Debug)]
 pub(crate) struct FrameData {
     frame: wgpu::Buffer,
+    /// The lights of frames that fit the uniform window ([`UNIFORM_LIGHT_CAPACITY`]).
     lights: wgpu::Buffer,
-    light_capacity: u64,
+    /// Every light of the frames that do not fit it, and of the generic pipelines' frames.
+    light_texels: LightTexels,
     /// The per-tile light lists of the culling pass (`u32`s), and how many tiles they hold.
     tiles: wgpu::Buffer,
     tile_capacity: u64,
@@ -128,50 +143,27 @@ pub(crate) fn grown(needed: u64, max: u64) -> u64 {
     needed.next_power_of_two().min(max).max(needed)
 }
 
-/// The light buffer, for `capacity` lights (at least the uniform window's): storage, and its
-/// start bound again as a uniform array.
-fn light_buffer(device: &wgpu::Device, capacity: u64) -> wgpu::Buffer {
-    let capacity = capacity.max(UNIFORM_LIGHT_CAPACITY);
-    buffer(device, "kappa lights", capacity * LIGHT_RAW_SIZE, wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::UNIFORM)
-}
-
-/// The light buffer's storage view (binding 1 of the frame group): the whole buffer, or as many
-/// whole lights as the device's storage binding holds (the buffer is at least the uniform
-/// window, which may exceed it; `write_lights` refuses more lights than the binding holds).
-pub(crate) fn storage_lights<'a>(device: &wgpu::Device, lights: &'a wgpu::Buffer) -> wgpu::BindingResource<'a> {
-    let max = device.limits().max_storage_buffer_binding_size / LIGHT_RAW_SIZE * LIGHT_RAW_SIZE;
-    wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-        buffer: lights,
-        offset: 0,
-        size: wgpu::BufferSize::new(lights.size().min(max)),
-    })
-}
-
-/// The light buffer's uniform window (binding 4 of the frame group).
-pub(crate) fn uniform_window(lights: &wgpu::Buffer) -> wgpu::BindingResource<'_> {
-    wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-        buffer: lights,
-        offset: 0,
-        size: wgpu::BufferSize::new(UNIFORM_LIGHT_CAPACITY * LIGHT_RAW_SIZE),
-    })
+/// The lights' uniform window (binding 4 of the frame group): [`UNIFORM_LIGHT_CAPACITY`]
+/// lights.
+fn uniform_window(device: &wgpu::Device) -> wgpu::Buffer {
+    buffer(device, "kappa lights", UNIFORM_LIGHT_CAPACITY * LIGHT_RAW_SIZE, wgpu::BufferUsages::UNIFORM)
 }
 
 fn frame_group(
     device: &wgpu::Device,
     layouts: &Layouts,
     frame: &wgpu::Buffer,
-    lights: &wgpu::Buffer,
+    (lights, texels): (&wgpu::Buffer, &LightTexels),
     tiles: &wgpu::Buffer,
 ) -> wgpu::BindGroup {
-    let storage = storage_lights(device, lights);
     device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some("kappa frame"),
         layout: &layouts.frame,
         entries: &[
             wgpu::BindGroupEntry { binding: 0, resource: frame.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: storage },
+            wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::TextureView(&texels.view) },
             wgpu::BindGroupEntry { binding: 2, resource: tiles.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 4, resource: uniform_window(lights) },
+            wgpu::BindGroupEntry { binding: 4, resource: lights.as_entire_binding() },
         ],
     })
 }
@@ -198,7 +190,8 @@ impl FrameData {
             u64::from(device.limits().min_uniform_buffer_offset_alignment.max(1)),
         );
         let frame = buffer(device, "kappa frame", size_of::<FrameRaw>() as u64, wgpu::BufferUsages::UNIFORM);
-        let lights = light_buffer(device, UNIFORM_LIGHT_CAPACITY);
+        let lights = uniform_window(device);
+        let light_texels = LightTexels::new(device);
         let draws = buffer(device, "kappa draws", draw_stride, wgpu::BufferUsages::UNIFORM);
         let tiles = buffer(device, "kappa light tiles", TILE_STRIDE * 4, TILES_USAGE);
         let flat = buffer(device, "kappa flat colours", FLAT_BYTES, wgpu::BufferUsages::STORAGE);
@@ -210,11 +203,11 @@ impl FrameData {
             flat_write_group,
             generation: 0,
             textures: None,
-            frame_group: frame_group(device, layouts, &frame, &lights, &tiles),
+            frame_group: frame_group(device, layouts, &frame, (&lights, &light_texels), &tiles),
             draw_group: draw_group(device, layouts, &draws),
             frame,
             lights,
-            light_capacity: UNIFORM_LIGHT_CAPACITY,
+            light_texels,
             tiles,
             tile_capacity: 1,
             draws,
@@ -223,18 +216,18 @@ impl FrameData {
         }
     }
 
-    /// Writes the lights (growing their buffer when needed) and the frame uniform; `tiles_x`
-    /// is the row length of this frame's tile light lists (0: none, every pixel loops every
-    /// light). Returns the shader variant of what the frame's lights and options use.
+    /// Writes the lights (where `how.specialised` pipelines read them, see
+    /// [`FrameData::write_lights`]) and the frame uniform. Returns the shader variant of what
+    /// the frame's lights and options use.
     pub fn write_frame(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         layouts: &Layouts,
         frame: &Frame,
-        mode: OutputMode,
-        tiles_x: u32,
+        how: FrameSetup,
     ) -> Result<ShaderVariant, GpuError> {
+        let FrameSetup { mode, tiles_x, specialised } = how;
         // In eye space, as every position the shaders see (material::EyeSpace).
         let space = EyeSpace::of(&frame.camera);
         let eye_lights: Vec<Light> = frame.lights.iter().map(|l| space.light(l)).collect();
@@ -244,34 +237,36 @@ impl FrameData {
             needed: lights.len() as u64,
             allowed: u32::MAX.into(),
         })?;
-        self.write_lights(device, queue, layouts, &lights)?;
+        self.write_lights(device, queue, layouts, &lights, specialised)?;
         let shading = ShadingRaw::new(&frame.lighting, &space.camera(&frame.camera).lighting_eye(), count);
         let raw = FrameRaw { shading, output_mode: mode as u32, tiles_x, pad: [0; 2] };
         queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&raw));
         Ok(ShaderVariant::of_frame(&lights, &frame.lighting, tiles_x != 0).writing(mode))
     }
 
-    /// Writes `lights` into the light buffer, growing it (and rebuilding the bind group) when
-    /// the count exceeds its capacity. Pipelines depend on the count only through whether it
-    /// fits the uniform window ([`UNIFORM_LIGHT_CAPACITY`]).
+    /// Writes `lights` where the frame's shaders read them, and only there: the uniform window
+    /// when the pipelines are `specialised` and the lights fit it ([`fits_uniform_window`], the
+    /// variant's `uniform_lights`), else the light texels, grown (and the bind group rebuilt)
+    /// when they are too small. Pipelines depend on the count only through that choice.
     pub fn write_lights(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         layouts: &Layouts,
         lights: &[LightRaw],
+        specialised: bool,
     ) -> Result<(), GpuError> {
-        let needed = lights.len().max(1) as u64;
-        check_storage(device, "light buffer (bytes)", needed * LIGHT_RAW_SIZE)?;
-        if needed > self.light_capacity {
-            let capacity = grown(needed, storage_limit(device) / LIGHT_RAW_SIZE);
-            self.lights = light_buffer(device, capacity);
-            self.light_capacity = capacity;
-            self.frame_group = frame_group(device, layouts, &self.frame, &self.lights, &self.tiles);
+        if specialised && fits_uniform_window(lights.len()) {
+            if !lights.is_empty() {
+                queue.write_buffer(&self.lights, 0, bytemuck::cast_slice(lights));
+            }
+            return Ok(());
         }
-        if !lights.is_empty() {
-            queue.write_buffer(&self.lights, 0, bytemuck::cast_slice(lights));
+        if self.light_texels.reserve(device, lights.len() as u64)? {
+            self.frame_group =
+                frame_group(device, layouts, &self.frame, (&self.lights, &self.light_texels), &self.tiles);
         }
+        self.light_texels.write(queue, lights);
         Ok(())
     }
 
@@ -283,7 +278,8 @@ impl FrameData {
             let capacity = grown(needed, storage_limit(device) / (TILE_STRIDE * 4));
             self.tiles = buffer(device, "kappa light tiles", capacity * TILE_STRIDE * 4, TILES_USAGE);
             self.tile_capacity = capacity;
-            self.frame_group = frame_group(device, layouts, &self.frame, &self.lights, &self.tiles);
+            self.frame_group =
+                frame_group(device, layouts, &self.frame, (&self.lights, &self.light_texels), &self.tiles);
         }
         &self.tiles
     }
@@ -293,9 +289,9 @@ impl FrameData {
         &self.tiles
     }
 
-    /// The light buffer (shared with the compute pass).
-    pub fn lights(&self) -> &wgpu::Buffer {
-        &self.lights
+    /// The lights' uniform window and texels (shared with the compute pass).
+    pub fn lights(&self) -> (&wgpu::Buffer, &wgpu::TextureView) {
+        (&self.lights, &self.light_texels.view)
     }
 
     /// Writes the per-draw uniforms (and texture uniforms) of every drawable draw (valid mesh

@@ -26,6 +26,20 @@ pub(crate) fn uniform_lights(binding: u32, visibility: wgpu::ShaderStages) -> wg
     entry(binding, visibility, wgpu::BufferBindingType::Uniform, false, UNIFORM_LIGHT_CAPACITY * LIGHT_RAW_SIZE)
 }
 
+/// The light texels (lighting.wgsl's `light_texels`, `crate::light_texels`).
+pub(crate) fn light_texels(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: false },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    }
+}
+
 const READ_ONLY: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { read_only: true };
 
 /// The bind group layouts of the render pipelines.
@@ -66,7 +80,7 @@ impl Layouts {
             label: Some("kappa frame"),
             entries: &[
                 entry(0, vf, wgpu::BufferBindingType::Uniform, false, size_of::<FrameRaw>() as u64),
-                entry(1, vf, READ_ONLY, false, 0),
+                light_texels(1, vf),
                 entry(2, vf, READ_ONLY, false, 4),
                 uniform_lights(4, vf),
             ],

@@ -7,11 +7,14 @@
 //!   (every hard case of the f32 path) and is concatenated in front of both `render.wgsl` (the
 //!   flat, Gouraud and Phong pipelines) and `shade.wgsl` (a compute pass used to check the WGSL
 //!   lighting against lighting-math's f64 reference, see [`Renderer::shade_points`]).
-//! - Lights are a storage buffer of [`LightRaw`] read in a loop: any number of lights (up to the
-//!   device's storage-binding size). Its first [`raw::UNIFORM_LIGHT_CAPACITY`] (170) lights are
-//!   bound a second time as a uniform array, and frames with no more lights than that read them
-//!   there (lavapipe loads a uniform once for a group of pixels, a storage value pixel by pixel:
-//!   8 point lights per pixel at 1080p went from 365 to 242 ms a frame).
+//! - Lights are [`LightRaw`]s read in a loop, from one of two places: a uniform array of
+//!   [`raw::UNIFORM_LIGHT_CAPACITY`] (170) lights for the frames of specialised pipelines that
+//!   have no more, else a texture of six `Rgba32Float` texels a light, 256 lights a row (any
+//!   number of lights up to 256 × the device's largest texture side). Both are places that
+//!   lavapipe reads at an index that differs between pixels with gathers, where it loads a
+//!   storage buffer lane by lane with a branch per lane: 8 point lights per pixel at 1080p went
+//!   from 365 to 242 ms a frame with the uniform array, 1,000 lights from storage to texels
+//!   took 0.88 times as long.
 //! - Pipelines are specialised to what a frame uses ([`ShaderVariant`], override constants of
 //!   `lighting.wgsl`): code for light kinds, falloffs, cones, terms and options that no light of
 //!   the frame, or no colour of the draw's material, uses is not compiled in, so a frame of
@@ -98,6 +101,7 @@ mod cull;
 mod error;
 mod frame_data;
 mod layouts;
+mod light_texels;
 mod meshes;
 pub mod raw;
 mod renderer;

@@ -9,7 +9,8 @@ use lighting_math::{
 use material::texture::TextureRef;
 use material::{Draw, ShadingMode};
 
-/// One light as the shaders read it from the light storage buffer (`LightRaw` in lighting.wgsl).
+/// One light as the shaders read it, from the lights' uniform window or their texels
+/// (`LightRaw` in lighting.wgsl).
 ///
 /// Built from lighting-math's own `f32` preparation ([`Light::prepared`]): the cosines of the
 /// cone and the inverse range computed in `f64` and rounded to `f32` (cos 90° is exactly 0; the
@@ -48,14 +49,19 @@ pub struct LightRaw {
     pub pad: f32,
 }
 
-/// The size of one [`LightRaw`] in the light buffer, in bytes.
+/// The size of one [`LightRaw`], in bytes.
 pub const LIGHT_RAW_SIZE: u64 = std::mem::size_of::<LightRaw>() as u64;
 
-/// How many lights the shaders can read from the light buffer's uniform window (its first
-/// `170 × 96` bytes, bound a second time as a uniform array: within WebGPU's smallest uniform
-/// binding, 16 KiB). Frames with at most this many lights read them there
-/// ([`crate::ShaderVariant::uniform_lights`]).
+/// How many lights the shaders can read from the lights' uniform window (`170 × 96` bytes, a
+/// uniform array within WebGPU's smallest uniform binding, 16 KiB). The frames of specialised
+/// pipelines with at most this many lights read them there
+/// ([`crate::ShaderVariant::uniform_lights`]), the others from texels.
 pub const UNIFORM_LIGHT_CAPACITY: u64 = 170;
+
+/// Whether `count` lights fit the uniform window ([`UNIFORM_LIGHT_CAPACITY`]).
+pub fn fits_uniform_window(count: usize) -> bool {
+    count as u64 <= UNIFORM_LIGHT_CAPACITY
+}
 
 impl LightRaw {
     /// The shader layout of `light`, from lighting-math's own `f32` preparation

@@ -4,7 +4,7 @@ use crate::GpuError;
 use crate::compute::ShadePass;
 use crate::context::{Gpu, instance};
 use crate::cull::{CullPass, CullPlan};
-use crate::frame_data::{DrawCall, FrameData};
+use crate::frame_data::{DrawCall, FrameData, FrameSetup};
 use crate::layouts::{Layouts, PipelineKey, Pipelines};
 use crate::meshes::MeshCache;
 use crate::raw::OutputMode;
@@ -284,7 +284,8 @@ impl Renderer {
         let plan: Option<CullPlan> =
             if self.cull_lights && per_pixel { crate::cull::plan(frame, &device.limits(), &self.meshes) } else { None };
         let tiles_x = plan.as_ref().map_or(0, |p| p.tiles.0);
-        let used = self.data.write_frame(device, queue, &self.layouts, frame, mode, tiles_x)?;
+        let how = FrameSetup { mode, tiles_x, specialised: self.specialise };
+        let used = self.data.write_frame(device, queue, &self.layouts, frame, how)?;
         let lighting = self.specialise.then_some(used);
         if let Some(plan) = &plan {
             self.data.ensure_tiles(device, &self.layouts, plan.tile_count());

@@ -7,11 +7,11 @@
 //! without specular colour). The constants are derived from the lights' kinds, falloffs, cones
 //! and non-zero colours and from the options, never from positions, and from the light count
 //! only through whether the lights fit the light buffer's uniform window (at most
-//! [`crate::raw::UNIFORM_LIGHT_CAPACITY`], read as a uniform array; more, from storage): a frame
+//! [`crate::raw::UNIFORM_LIGHT_CAPACITY`], read as a uniform array; more, from texels): a frame
 //! whose lights move, or whose light count changes on the same side of that bound, reuses its
 //! pipelines.
 //! [`ShaderVariant::GENERIC`] (the shader's defaults: every feature compiled in, the choices read
-//! from the frame at run time, the lights read from storage) gives the same pixels.
+//! from the frame at run time, the lights read from texels) gives the same pixels.
 
 use crate::raw::{LightRaw, OutputMode};
 use lighting_math::{LightingOptions, Specular, Viewer};
@@ -62,7 +62,7 @@ pub struct ShaderVariant {
 }
 
 impl ShaderVariant {
-    /// Everything compiled in, every choice read at run time, the lights read from storage:
+    /// Everything compiled in, every choice read at run time, the lights read from texels:
     /// the shader's defaults.
     pub const GENERIC: ShaderVariant = ShaderVariant {
         ambient_kind: true,
@@ -138,7 +138,7 @@ impl ShaderVariant {
         f.viewer = Some(options.viewer);
         f.two_sided = options.two_sided;
         f.tiled = tiled;
-        f.uniform_lights = lights.len() as u64 <= crate::raw::UNIFORM_LIGHT_CAPACITY;
+        f.uniform_lights = crate::raw::fits_uniform_window(lights.len());
         f
     }
 

@@ -76,25 +76,47 @@ fn pipelines_are_built_once_whatever_the_light_count() {
     assert_eq!(gpu.pipelines_built(), 8, "culling is a variant, built once");
 }
 
+/// A 16 × 16 linear frame filled by a plane of ambient colour 1 (and no other), lit by `lights`.
+fn ambient_plane(lights: Vec<Light>) -> Frame {
+    let mesh = Arc::new(plane(4.0, 1));
+    let mut f = frame(16, 16, lights, &mesh, ShadingMode::Phong);
+    f.draws[0].transform = Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2);
+    f.output.encoding = Encoding::Linear;
+    f.draws[0].material = Material::new(Vec3::ONE, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, 1.0).unwrap();
+    f
+}
+
 #[test]
 fn ten_thousand_lights_are_all_summed() {
     let Some(mut gpu) = common::gpu("many lights") else { return };
-    let mesh = Arc::new(plane(4.0, 1));
-    let mut f = frame(16, 16, Vec::new(), &mesh, ShadingMode::Phong);
-    f.draws[0].transform = Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2);
-    f.output.encoding = Encoding::Linear;
     // m_a = 1, and 10 000 ambient lights of 2⁻¹⁰ each: every partial sum is a multiple of 2⁻¹⁰
     // below 16, exact in f32 whatever the order, so the sum is exactly 10 000 · 2⁻¹⁰, and one
     // light missing (2⁻¹⁰ ≈ 0.001) shows.
-    f.draws[0].material = Material::new(Vec3::ONE, Vec3::ZERO, Vec3::ZERO, Vec3::ZERO, 1.0).unwrap();
     let step = 2f32.powi(-10);
-    f.lights = vec![Light::ambient(Vec3::ONE, step); 10_000];
+    let mut f = ambient_plane(vec![Light::ambient(Vec3::ONE, step); 10_000]);
     let r = gpu.render(&f).expect("render");
     let centre = r.linear[8 * 16 + 8];
     assert_eq!(centre, [10_000.0 * step; 3], "sum of 10 000 lights");
     // And with the last light removed, exactly one step less.
     f.lights.pop();
     assert_eq!(gpu.render(&f).expect("render").linear[8 * 16 + 8], [9_999.0 * step; 3]);
+}
+
+#[test]
+fn every_light_past_the_uniform_window_is_read_once() {
+    let Some(mut gpu) = common::gpu("light texels") else { return };
+    // 600 ambient lights (three rows of light texels, 256 lights a row), light i of red
+    // (i + 1)·2⁻²⁰: every partial sum is exact in f32, so a light read twice, or one read in
+    // place of another, or one missing, changes the sum.
+    let step = 2f32.powi(-20);
+    let n = 600u32;
+    let f = ambient_plane((0..n).map(|i| Light::ambient(Vec3::new((i + 1) as f32 * step, 0.0, 0.0), 1.0)).collect());
+    let expected = (n * (n + 1) / 2) as f32 * step;
+    for specialise in [true, false] {
+        gpu.set_specialisation(specialise);
+        let r = gpu.render(&f).expect("render");
+        assert_eq!(r.linear[8 * 16 + 8], [expected, 0.0, 0.0], "600 lights, specialised: {specialise}");
+    }
 }
 
 #[test]
@@ -255,13 +277,23 @@ fn a_lost_device_is_an_error_not_a_panic() {
 }
 
 #[test]
-fn the_light_buffer_respects_the_storage_binding_limit() {
+fn the_light_texels_respect_the_texture_size_limit() {
     // Skips like the other GPU tests; the limits below are lowered from the adapter's.
     let Some(probe) = common::gpu("light limit") else { return };
     let mut limits = probe.device().limits();
     drop(probe);
-    let capacity = 100u64;
-    limits.max_storage_buffer_binding_size = capacity * render_wgpu::raw::LIGHT_RAW_SIZE;
+    // Lights beyond the uniform window are texels, six a light and 256 lights a row: a device
+    // must hold a row (1,536 texels), and holds as many rows as its largest texture side.
+    limits.max_texture_dimension_2d = 1535;
+    match Renderer::with_limits(limits.clone()) {
+        Err(GpuError::LimitExceeded { what, needed, allowed }) => {
+            assert!(what.contains("light texels"), "{what}");
+            assert_eq!((needed, allowed), (1536, 1535));
+        }
+        other => panic!("expected LimitExceeded, got {:?}", other.map(|_| ())),
+    }
+    limits.max_texture_dimension_2d = 1536;
+    let capacity = 1536 * 256u64;
     let mut gpu = Renderer::with_limits(limits).expect("a device with lower limits");
     let tri = Arc::new(Mesh {
         positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
@@ -271,15 +303,15 @@ fn the_light_buffer_respects_the_storage_binding_limit() {
         ..Default::default()
     });
     let ok = frame(8, 8, ring_of_lights(capacity as usize), &tri, ShadingMode::Phong);
-    gpu.render(&ok).expect("as many lights as the limit allows");
+    let before = gpu.render(&ok).expect("as many lights as the limit allows");
     match gpu.render(&frame(8, 8, ring_of_lights(capacity as usize + 1), &tri, ShadingMode::Phong)) {
         Err(GpuError::LimitExceeded { what, needed, allowed }) => {
             assert!(what.contains("light"), "{what}");
-            assert_eq!((needed, allowed), ((capacity + 1) * 96, capacity * 96));
+            assert_eq!((needed, allowed), (capacity + 1, capacity));
         }
         other => panic!("expected LimitExceeded, got {other:?}"),
     }
-    gpu.render(&ok).expect("still usable");
+    assert_eq!(gpu.render(&ok).expect("still usable"), before);
 }
 
 #[test]

@@ -500,16 +500,18 @@ fn textures_are_uploaded_once_and_dropped_with_their_last_draw() {
 
 #[test]
 fn textures_beyond_the_device_limits_are_errors() {
-    let limits = render_wgpu::wgpu::Limits { max_texture_dimension_2d: 64, ..render_wgpu::wgpu::Limits::default() };
+    // 2,048 texels a side (WebGL 2's downlevel limit; the renderer needs 1,536 for its light
+    // texels).
+    let limits = render_wgpu::wgpu::Limits { max_texture_dimension_2d: 2048, ..render_wgpu::wgpu::Limits::default() };
     let mut gpu = match Renderer::with_limits(limits) {
         Ok(g) => g,
         Err(e) if std::env::var("KAPPA_REQUIRE_GPU").as_deref() == Ok("1") => panic!("no GPU: {e}"),
         Err(e) => return common::say(&format!("texture limits: SKIPPED, no GPU adapter: {e}")),
     };
-    let wide = painted(128, 2, ColorSpace::Srgb, |_, _| [9; 4]);
+    let wide = painted(4096, 2, ColorSpace::Srgb, |_, _| [9; 4]);
     let f = quad_frame(16, 16, (Vec2::ZERO, Vec2::ONE), ShadingMode::Phong, base_only(TextureRef::new(wide)));
     match gpu.render(&f) {
-        Err(GpuError::LimitExceeded { what, needed: 128, allowed: 64 }) => {
+        Err(GpuError::LimitExceeded { what, needed: 4096, allowed: 2048 }) => {
             assert!(what.contains("texture width"), "{what}")
         }
         other => panic!("expected the texture size limit, got {other:?}"),
