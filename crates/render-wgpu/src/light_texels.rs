@@ -133,4 +133,14 @@ mod tests {
         assert_eq!(ROW_BYTES as u64, u64::from(LIGHTS_PER_ROW) * LIGHT_RAW_SIZE);
         assert_eq!((rows_for(0), rows_for(1), rows_for(256), rows_for(257)), (1, 1, 1, 2));
     }
+
+    #[test]
+    fn lighting_wgsl_reads_the_same_layout() {
+        let wgsl = crate::shaders::LIGHTING_WGSL;
+        assert!(wgsl.contains(&format!("const LIGHTS_PER_ROW: u32 = {LIGHTS_PER_ROW}u;")));
+        assert!(wgsl.contains(&format!("let x = (i % LIGHTS_PER_ROW) * {TEXELS_PER_LIGHT}u;")));
+        for j in 1..TEXELS_PER_LIGHT {
+            assert!(wgsl.contains(&format!("vec2<u32>(x + {j}u, y)")), "texel {j} of a light");
+        }
+    }
 }
