@@ -174,8 +174,8 @@ fn light_at(i: u32) -> LightRaw {
 // How many lights the frame's lights are read from: the uniform window's, or the texels'. Both
 // read the texels' size (at least LIGHTS_PER_ROW > UNIFORM_LIGHT_CAPACITY), which is not a
 // uniform: lavapipe (Mesa 22.3) inlines the values of uniforms that alone bound a loop, and so
-// re-creates the fragment shader for every draw (the light loop bounded by the frame's count and
-// a constant cost 5 % of a frame).
+// re-creates the fragment shader for every draw (seen with the frame's count and a constant as
+// the bound: a fresh copy of the shader's code in every frame).
 fn light_capacity() -> u32 {
     let texels = textureDimensions(light_texels).y * LIGHTS_PER_ROW;
     return select(texels, min(texels, UNIFORM_LIGHT_CAPACITY), UNIFORM_LIGHTS);

@@ -12,8 +12,8 @@ use crate::layouts::{Layouts, PipelineKey};
 use crate::light_texels::LightTexels;
 use crate::meshes::{MeshCache, check_storage};
 use crate::raw::{
-    DrawRaw, FrameRaw, LIGHT_RAW_SIZE, LightRaw, OutputMode, ShadingRaw, TexturesRaw, UNIFORM_LIGHT_CAPACITY,
-    fits_uniform_window, to_raw, uses_normal_map,
+    DrawRaw, FrameRaw, LIGHT_RAW_SIZE, LightRaw, OutputMode, ShadingRaw, TexturesRaw, UNIFORM_LIGHT_CAPACITY, to_raw,
+    uses_normal_map,
 };
 use crate::targets::align_up;
 use crate::texture_params::TextureParams;
@@ -216,9 +216,9 @@ impl FrameData {
         }
     }
 
-    /// Writes the lights (where `how.specialised` pipelines read them, see
-    /// [`FrameData::write_lights`]) and the frame uniform. Returns the shader variant of what
-    /// the frame's lights and options use.
+    /// Writes the lights (where the frame's pipelines read them: the uniform window for
+    /// specialised pipelines whose variant says `uniform_lights`, else the texels) and the frame
+    /// uniform. Returns the shader variant of what the frame's lights and options use.
     pub fn write_frame(
         &mut self,
         device: &wgpu::Device,
@@ -237,26 +237,28 @@ impl FrameData {
             needed: lights.len() as u64,
             allowed: u32::MAX.into(),
         })?;
-        self.write_lights(device, queue, layouts, &lights, specialised)?;
+        let variant = ShaderVariant::of_frame(&lights, &frame.lighting, tiles_x != 0).writing(mode);
+        self.write_lights(device, queue, layouts, &lights, specialised && variant.uniform_lights)?;
         let shading = ShadingRaw::new(&frame.lighting, &space.camera(&frame.camera).lighting_eye(), count);
         let raw = FrameRaw { shading, output_mode: mode as u32, tiles_x, pad: [0; 2] };
         queue.write_buffer(&self.frame, 0, bytemuck::bytes_of(&raw));
-        Ok(ShaderVariant::of_frame(&lights, &frame.lighting, tiles_x != 0).writing(mode))
+        Ok(variant)
     }
 
     /// Writes `lights` where the frame's shaders read them, and only there: the uniform window
-    /// when the pipelines are `specialised` and the lights fit it ([`fits_uniform_window`], the
-    /// variant's `uniform_lights`), else the light texels, grown (and the bind group rebuilt)
-    /// when they are too small. Pipelines depend on the count only through that choice.
+    /// when they read it (`window`: the pipelines' variant says `uniform_lights`, so the lights
+    /// fit it), else the light texels, grown (and the bind group rebuilt) when they are too
+    /// small.
     pub fn write_lights(
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         layouts: &Layouts,
         lights: &[LightRaw],
-        specialised: bool,
+        window: bool,
     ) -> Result<(), GpuError> {
-        if specialised && fits_uniform_window(lights.len()) {
+        if window {
+            debug_assert!(lights.len() as u64 <= UNIFORM_LIGHT_CAPACITY, "the variant's uniform_lights");
             if !lights.is_empty() {
                 queue.write_buffer(&self.lights, 0, bytemuck::cast_slice(lights));
             }

@@ -21,7 +21,7 @@ fn entry(
     }
 }
 
-/// The light buffer's uniform window (lighting.wgsl's `lights_u`).
+/// The lights' uniform window (lighting.wgsl's `lights_u`).
 pub(crate) fn uniform_lights(binding: u32, visibility: wgpu::ShaderStages) -> wgpu::BindGroupLayoutEntry {
     entry(binding, visibility, wgpu::BufferBindingType::Uniform, false, UNIFORM_LIGHT_CAPACITY * LIGHT_RAW_SIZE)
 }

@@ -5,7 +5,7 @@
 //! A light's index differs between the pixels of a SIMD group wherever the loop runs over a
 //! tile's list, and is not a constant in any loop. lavapipe (Mesa 22.3) loads a storage buffer at
 //! such an index one lane at a time, with a branch per lane and component, where it fetches texels
-//! with gathers: on `use-many-lights` (1,000 lights) the frame took 0.85 times as long with the
+//! with gathers: on `use-many-lights` (1,000 lights) the frame took 0.88 times as long with the
 //! lights read as texels (`docs/BENCHMARKS.md`). The uniform window stays the faster place for
 //! the frames it holds.
 //!
@@ -55,7 +55,7 @@ pub(crate) fn check_device(device: &wgpu::Device) -> Result<(), GpuError> {
 }
 
 /// The most lights a light texture of `device` holds.
-pub(crate) fn capacity(device: &wgpu::Device) -> u64 {
+fn capacity(device: &wgpu::Device) -> u64 {
     u64::from(device.limits().max_texture_dimension_2d) * u64::from(LIGHTS_PER_ROW)
 }
 

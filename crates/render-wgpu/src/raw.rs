@@ -58,11 +58,6 @@ pub const LIGHT_RAW_SIZE: u64 = std::mem::size_of::<LightRaw>() as u64;
 /// ([`crate::ShaderVariant::uniform_lights`]), the others from texels.
 pub const UNIFORM_LIGHT_CAPACITY: u64 = 170;
 
-/// Whether `count` lights fit the uniform window ([`UNIFORM_LIGHT_CAPACITY`]).
-pub fn fits_uniform_window(count: usize) -> bool {
-    count as u64 <= UNIFORM_LIGHT_CAPACITY
-}
-
 impl LightRaw {
     /// The shader layout of `light`, from lighting-math's own `f32` preparation
     /// ([`Light::prepared`]). A light with a zero or non-finite direction, or a non-finite
@@ -123,7 +118,7 @@ pub fn to_raw(lights: &[Light]) -> Vec<LightRaw> {
 pub struct ShadingRaw {
     /// The eye position.
     pub eye_position: [f32; 3],
-    /// How many lights the light buffer holds.
+    /// How many lights the frame has (in the uniform window or the texels).
     pub light_count: u32,
     /// The camera's backward axis.
     pub eye_backward: [f32; 3],

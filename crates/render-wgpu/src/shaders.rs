@@ -1,6 +1,6 @@
 //! The WGSL sources: one lighting function, included into the render and the compute shader.
 
-/// The lighting equation (lighting-math's `shade_point`) and the light buffer layout.
+/// The lighting equation (lighting-math's `shade_point`) and the lights' layouts (uniform window and texels).
 pub const LIGHTING_WGSL: &str = include_str!("../shaders/lighting.wgsl");
 /// The render pipelines' entry points (flat, Gouraud and Phong), without the lighting function.
 pub const RENDER_WGSL: &str = include_str!("../shaders/render.wgsl");

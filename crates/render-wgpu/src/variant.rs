@@ -6,7 +6,7 @@
 //! that code (no attenuation or cone code where no light has one, no specular code for a draw
 //! without specular colour). The constants are derived from the lights' kinds, falloffs, cones
 //! and non-zero colours and from the options, never from positions, and from the light count
-//! only through whether the lights fit the light buffer's uniform window (at most
+//! only through whether the lights fit the lights' uniform window (at most
 //! [`crate::raw::UNIFORM_LIGHT_CAPACITY`], read as a uniform array; more, from texels): a frame
 //! whose lights move, or whose light count changes on the same side of that bound, reuses its
 //! pipelines.
@@ -53,7 +53,7 @@ pub struct ShaderVariant {
     /// Per-pixel lighting may read the light-culling pass's per-tile lists (false: every pixel
     /// loops every light).
     pub tiled: bool,
-    /// The frame's lights fit the light buffer's uniform window
+    /// The frame's lights fit the lights' uniform window
     /// ([`crate::raw::UNIFORM_LIGHT_CAPACITY`]) and are read from it.
     pub uniform_lights: bool,
     /// How the fragment shaders write their colour (clamped, encoded or decoded for the
@@ -138,7 +138,7 @@ impl ShaderVariant {
         f.viewer = Some(options.viewer);
         f.two_sided = options.two_sided;
         f.tiled = tiled;
-        f.uniform_lights = crate::raw::fits_uniform_window(lights.len());
+        f.uniform_lights = lights.len() as u64 <= crate::raw::UNIFORM_LIGHT_CAPACITY;
         f
     }
 
