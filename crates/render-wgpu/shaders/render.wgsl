@@ -1,4 +1,5 @@
-// The render pipelines: vertex pulling from storage buffers, three shading modes.
+// The render pipelines, three shading modes: indexed draws read vertex attributes (`VertexIn`),
+// flat draws pull their triangles' corners from storage.
 // lighting.wgsl is concatenated in front of this file.
 //
 // Gouraud and Phong draws are indexed (vertex_index is the mesh vertex, so the GPU's vertex
@@ -68,14 +69,27 @@ struct Corner {
     tint: vec3<f32>,
 }
 
+// A vertex as the indexed draws read it: the vertex buffer's attributes (the same nine floats
+// as `vertices`, see `render_wgpu::meshes::VERTEX_LAYOUT`).
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) tint: vec3<f32>,
+}
+
+fn corner(v: VertexIn) -> Corner {
+    let nm = mat3x3<f32>(draw.normal0.xyz, draw.normal1.xyz, draw.normal2.xyz);
+    let world = (draw.model * vec4<f32>(v.position, 1.0)).xyz;
+    return Corner(draw.model_to_clip * vec4<f32>(v.position, 1.0), world, normalize_or_zero(nm * v.normal), v.tint);
+}
+
+// Vertex `i` read from storage (flat draws and their compute pass, which read whole triangles).
 fn fetch(i: u32) -> Corner {
     let b = i * 9u;
     let p = vec3<f32>(vertices[b], vertices[b + 1u], vertices[b + 2u]);
     let n = vec3<f32>(vertices[b + 3u], vertices[b + 4u], vertices[b + 5u]);
     let t = vec3<f32>(vertices[b + 6u], vertices[b + 7u], vertices[b + 8u]);
-    let nm = mat3x3<f32>(draw.normal0.xyz, draw.normal1.xyz, draw.normal2.xyz);
-    let world = (draw.model * vec4<f32>(p, 1.0)).xyz;
-    return Corner(draw.model_to_clip * vec4<f32>(p, 1.0), world, normalize_or_zero(nm * n), t);
+    return corner(VertexIn(p, n, t));
 }
 
 fn light_index(list: LightList, i: u32) -> u32 {
@@ -204,8 +218,8 @@ struct GouraudOut {
 }
 
 @vertex
-fn vs_gouraud(@builtin(vertex_index) vi: u32) -> GouraudOut {
-    let v = fetch(vi);
+fn vs_gouraud(vertex: VertexIn) -> GouraudOut {
+    let v = corner(vertex);
     // Lit per vertex, not per pixel (a vertex's triangles span any number of tiles): Gouraud
     // lighting loops every light.
     let all = full_list(frame.shading);
@@ -230,8 +244,8 @@ struct PhongOut {
 }
 
 @vertex
-fn vs_phong(@builtin(vertex_index) vi: u32) -> PhongOut {
-    let v = fetch(vi);
+fn vs_phong(vertex: VertexIn) -> PhongOut {
+    let v = corner(vertex);
     return PhongOut(v.clip, v.world, v.normal, v.tint);
 }
 
@@ -248,8 +262,8 @@ struct DepthOut {
 }
 
 @vertex
-fn vs_depth(@builtin(vertex_index) vi: u32) -> DepthOut {
-    return DepthOut(fetch(vi).clip);
+fn vs_depth(vertex: VertexIn) -> DepthOut {
+    return DepthOut(corner(vertex).clip);
 }
 
 // Writes nothing (the pipeline's colour write mask is empty).

@@ -237,8 +237,8 @@ struct GouraudTexOut {
 }
 
 @vertex
-fn vs_gouraud_tex(@builtin(vertex_index) vi: u32) -> GouraudTexOut {
-    let v = fetch(vi);
+fn vs_gouraud_tex(@builtin(vertex_index) vi: u32, vertex: VertexIn) -> GouraudTexOut {
+    let v = corner(vertex);
     let all = full_list(frame.shading);
     let s = surface(v.tint);
     let front = split(shade_list(frame.shading, v.world, v.normal, false, s, all), v.tint);
@@ -276,8 +276,8 @@ fn eye_tangent(vi: u32) -> vec4<f32> {
 }
 
 @vertex
-fn vs_phong_tex(@builtin(vertex_index) vi: u32) -> PhongTexOut {
-    let v = fetch(vi);
+fn vs_phong_tex(@builtin(vertex_index) vi: u32, vertex: VertexIn) -> PhongTexOut {
+    let v = corner(vertex);
     return PhongTexOut(v.clip, v.world, v.normal, v.tint, uvs[vi], eye_tangent(vi));
 }
 
@@ -312,8 +312,8 @@ struct DepthTexOut {
 }
 
 @vertex
-fn vs_depth_tex(@builtin(vertex_index) vi: u32) -> DepthTexOut {
-    return DepthTexOut(fetch(vi).clip, uvs[vi]);
+fn vs_depth_tex(@builtin(vertex_index) vi: u32, vertex: VertexIn) -> DepthTexOut {
+    return DepthTexOut(corner(vertex).clip, uvs[vi]);
 }
 
 @fragment

@@ -307,7 +307,9 @@ fn build(
             module,
             entry_point: Some(vs),
             compilation_options: options(&constants),
-            buffers: &[],
+            // Flat draws are not indexed: their vertex shader reads its triangle's colours and
+            // corners from storage; the others read attributes.
+            buffers: if key.mode == ShadingMode::Flat { &[] } else { &[Some(crate::meshes::VERTEX_LAYOUT)] },
         },
         primitive: wgpu::PrimitiveState {
             topology: wgpu::PrimitiveTopology::TriangleList,

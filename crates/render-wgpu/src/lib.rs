@@ -27,7 +27,9 @@
 //!   mode, culling, mirroring, depth pre-pass, textured, target format, variant) and built once;
 //!   light counts and positions never pick another variant (the count only through whether it
 //!   fits the uniform window).
-//! - Vertices are pulled from storage buffers (one upload per mesh, kept while the mesh lives).
+//! - Each mesh is uploaded once and kept while it lives: one buffer of its vertices, read as
+//!   vertex attributes by indexed (Gouraud, Phong) draws and from storage by flat draws, which
+//!   read whole triangles.
 //!   Flat triangles are lit once each, by a compute pass (`cs_flat`) before the render pass, as
 //!   raster-cpu lights them: the face normal `cross(p1 − p0, p2 − p0)` in the mesh's winding
 //!   (negated for mirrored draws) at the centroid, with the mean vertex colour; no provoking

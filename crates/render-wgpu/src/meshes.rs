@@ -1,4 +1,5 @@
-//! Mesh storage buffers, uploaded once per mesh and kept while the mesh is alive.
+//! Mesh buffers, uploaded once per mesh and kept while the mesh is alive: the vertices (vertex
+//! attributes of indexed draws, storage of flat draws) and the indices (index buffer and storage).
 //!
 //! A mesh whose vertex or index buffer would exceed the device's storage-binding limit (128 MiB
 //! on lavapipe: about 3.7 M vertices) is split into parts, runs of whole triangles in their
@@ -16,8 +17,18 @@ use std::collections::HashMap;
 use std::sync::{Arc, Weak};
 use wgpu::util::DeviceExt;
 
-/// Floats per vertex in the vertex storage buffer: position, normal, colour.
+/// Floats per vertex in the vertex buffer: position, normal, colour.
 const FLOATS_PER_VERTEX: usize = 9;
+
+/// The vertex buffer as the indexed (Gouraud, Phong, depth) pipelines read it: position,
+/// normal and colour at locations 0, 1 and 2 (`VertexIn` in render.wgsl). Attributes rather
+/// than loads from storage: lavapipe loads storage at a per-vertex index lane by lane, with a
+/// branch per lane and component, and fetches attributes in its own vertex-fetch code.
+pub(crate) const VERTEX_LAYOUT: wgpu::VertexBufferLayout<'static> = wgpu::VertexBufferLayout {
+    array_stride: (FLOATS_PER_VERTEX * 4) as wgpu::BufferAddress,
+    step_mode: wgpu::VertexStepMode::Vertex,
+    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3],
+};
 
 /// One uploaded part of a mesh (the whole mesh when it fits the device's limits).
 #[derive(Debug)]
@@ -26,7 +37,8 @@ pub(crate) struct MeshPart {
     /// The indices, also bound as the index buffer of indexed (Gouraud and Phong) draws.
     pub indices: wgpu::Buffer,
     pub vertex_count: u32,
-    vertices: wgpu::Buffer,
+    /// The vertices, also bound as the vertex buffer of indexed draws ([`VERTEX_LAYOUT`]).
+    pub vertices: wgpu::Buffer,
     /// The mesh vertices of a part of a split mesh, in its order (`None`: every vertex).
     subset: Option<Vec<u32>>,
     /// What textured draws read, once one has drawn the mesh.
@@ -280,10 +292,12 @@ fn upload_part(
         data.extend_from_slice(&color.to_array());
     }
     let storage = wgpu::BufferUsages::STORAGE;
+    // Read as vertex attributes by the indexed draws' vertex shaders, as storage by the flat
+    // draws and their compute pass (which read a triangle's three corners).
     let vertex_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("kappa vertices"),
         contents: bytemuck::cast_slice(&data),
-        usage: storage,
+        usage: storage | wgpu::BufferUsages::VERTEX,
     });
     let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some("kappa indices"),

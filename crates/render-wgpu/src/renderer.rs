@@ -442,6 +442,7 @@ impl Renderer {
         if key.mode == ShadingMode::Flat {
             pass.draw(0..call.vertex_count, 0..1);
         } else {
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..call.vertex_count, 0, 0..1);
         }
