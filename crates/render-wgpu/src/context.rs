@@ -103,8 +103,9 @@ impl Gpu {
     }
 }
 
-/// The adapter must run compute shaders and read storage buffers in the vertex stage (vertex
-/// pulling), and render to `Rgba32Float`.
+/// The adapter must run compute shaders and read storage buffers in the vertex stage (flat
+/// draws pull their triangles from storage, textured draws their texture coordinates and
+/// tangents), and render to `Rgba32Float`.
 fn check_capabilities(adapter: &wgpu::Adapter) -> Result<(), GpuError> {
     let name = adapter.get_info().name;
     let flags = adapter.get_downlevel_capabilities().flags;

@@ -371,6 +371,24 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_vertex_layout_reads_the_uploaded_floats_as_render_wgsl_declares_them() {
+        // Upload order: position, normal, colour, nine floats a vertex.
+        assert_eq!(VERTEX_LAYOUT.array_stride, 36);
+        let read: Vec<(u32, u64, wgpu::VertexFormat)> =
+            VERTEX_LAYOUT.attributes.iter().map(|a| (a.shader_location, a.offset, a.format)).collect();
+        let f3 = wgpu::VertexFormat::Float32x3;
+        assert_eq!(read, [(0, 0, f3), (1, 12, f3), (2, 24, f3)]);
+        let wgsl = crate::shaders::RENDER_WGSL;
+        for field in
+            ["@location(0) position: vec3<f32>", "@location(1) normal: vec3<f32>", "@location(2) tint: vec3<f32>"]
+        {
+            assert!(wgsl.contains(field), "render.wgsl's VertexIn lacks `{field}`");
+        }
+        // The storage path of flat draws reads the same nine floats.
+        assert!(wgsl.contains(&format!("let b = i * {FLOATS_PER_VERTEX}u;")));
+    }
+
+    #[test]
     fn a_mesh_box_holds_its_finite_positions_and_an_empty_mesh_has_none() {
         let mut mesh = material::shapes::uv_sphere(2.0, 16, 8);
         let (lo, hi) = local_bounds(&mesh).expect("a box");
