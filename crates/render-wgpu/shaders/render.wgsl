@@ -123,11 +123,35 @@ fn tile_list(clip: vec4<f32>) -> LightList {
 }
 
 fn surface(tint: vec3<f32>) -> SurfaceIn {
-    return SurfaceIn(draw.ambient, draw.diffuse * tint, draw.specular, draw.emissive, draw.shininess);
+    return surface_of(material_of_draw(), tint);
+}
+
+// The draw's material colours as the Phong vertex shaders hand them to their fragments, as
+// `flat` inputs: lavapipe (Mesa 22.3) loads every uniform a fragment shader reads lane by lane
+// (eight loads and inserts a float, even at a constant offset); a flat input is broadcast from
+// the triangle's setup. The same words as `draw`'s, so the pixels do not change.
+struct Material {
+    ambient_shininess: vec4<f32>,
+    diffuse: vec3<f32>,
+    specular: vec3<f32>,
+    emissive: vec3<f32>,
+}
+
+fn material_of_draw() -> Material {
+    return Material(vec4<f32>(draw.ambient, draw.shininess), draw.diffuse, draw.specular, draw.emissive);
+}
+
+// The material colours at a point of vertex colour `tint`.
+fn surface_of(m: Material, tint: vec3<f32>) -> SurfaceIn {
+    return SurfaceIn(m.ambient_shininess.xyz, m.diffuse * tint, m.specular, m.emissive, m.ambient_shininess.w);
 }
 
 fn lit(world: vec3<f32>, normal: vec3<f32>, back_facing: bool, tint: vec3<f32>, list: LightList) -> vec3<f32> {
-    return sum_terms(shade_list(frame.shading, world, normal, back_facing, surface(tint), list), frame.shading.terms);
+    return lit_surface(world, normal, back_facing, surface(tint), list);
+}
+
+fn lit_surface(world: vec3<f32>, normal: vec3<f32>, back_facing: bool, s: SurfaceIn, list: LightList) -> vec3<f32> {
+    return sum_terms(shade_list(frame.shading, world, normal, back_facing, s, list), frame.shading.terms);
 }
 
 fn srgb(c: f32) -> f32 {
@@ -241,18 +265,25 @@ struct PhongOut {
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
     @location(2) tint: vec3<f32>,
+    // The draw's `Material`, flat.
+    @location(3) @interpolate(flat) ambient_shininess: vec4<f32>,
+    @location(4) @interpolate(flat) diffuse: vec3<f32>,
+    @location(5) @interpolate(flat) specular: vec3<f32>,
+    @location(6) @interpolate(flat) emissive: vec3<f32>,
 }
 
 @vertex
 fn vs_phong(vertex: VertexIn) -> PhongOut {
     let v = corner(vertex);
-    return PhongOut(v.clip, v.world, v.normal, v.tint);
+    let m = material_of_draw();
+    return PhongOut(v.clip, v.world, v.normal, v.tint, m.ambient_shininess, m.diffuse, m.specular, m.emissive);
 }
 
 @fragment
 fn fs_phong(v: PhongOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
     // Per pixel: only the lights of the pixel's tile (the culling pass's list).
-    return output(lit(v.world, v.normal, !front_facing, v.tint, tile_list(v.clip)));
+    let s = surface_of(Material(v.ambient_shininess, v.diffuse, v.specular, v.emissive), v.tint);
+    return output(lit_surface(v.world, v.normal, !front_facing, s, tile_list(v.clip)));
 }
 
 // The depth pre-pass of Phong draws: the same clip position as vs_phong (@invariant), so that

@@ -122,11 +122,11 @@ fn mapped_normal(n_in: vec3<f32>, t: vec4<f32>, texel: vec3<f32>) -> vec3<f32> {
     return select(p, n, all(p == z));
 }
 
-// The untextured material of a textured Phong pixel of vertex colour `tint`: m_d · tint, and
+// The untextured material `m` of a textured Phong pixel of vertex colour `tint`: m_d · tint, and
 // m_a · tint where m_a follows the base colour (a base texture and ambient_from_base), since the
 // vertex colour scales the base colour.
-fn tex_surface(tint: vec3<f32>) -> SurfaceIn {
-    var s = surface(tint);
+fn tex_surface(m: Material, tint: vec3<f32>) -> SurfaceIn {
+    var s = surface_of(m, tint);
     if has(TEX_AMBIENT_FROM_BASE) {
         s.ambient = s.ambient * tint;
     }
@@ -261,6 +261,11 @@ struct PhongTexOut {
     @location(2) tint: vec3<f32>,
     @location(3) uv: vec4<f32>,
     @location(4) tangent: vec4<f32>,
+    // The draw's `Material`, flat (see render.wgsl).
+    @location(5) @interpolate(flat) ambient_shininess: vec4<f32>,
+    @location(6) @interpolate(flat) diffuse: vec3<f32>,
+    @location(7) @interpolate(flat) specular: vec3<f32>,
+    @location(8) @interpolate(flat) emissive: vec3<f32>,
 }
 
 // The tangent of vertex `vi` in eye space (the linear part of the model matrix), zero without
@@ -278,14 +283,16 @@ fn eye_tangent(vi: u32) -> vec4<f32> {
 @vertex
 fn vs_phong_tex(@builtin(vertex_index) vi: u32, vertex: VertexIn) -> PhongTexOut {
     let v = corner(vertex);
-    return PhongTexOut(v.clip, v.world, v.normal, v.tint, uvs[vi], eye_tangent(vi));
+    let m = material_of_draw();
+    return PhongTexOut(v.clip, v.world, v.normal, v.tint, uvs[vi], eye_tangent(vi), m.ambient_shininess, m.diffuse,
+        m.specular, m.emissive);
 }
 
 @fragment
 fn fs_phong_tex(v: PhongTexOut, @builtin(front_facing) front_facing: bool) -> @location(0) vec4<f32> {
     let t = sample_textures(v.uv);
     cut(t.base);
-    var s = tex_surface(v.tint);
+    var s = tex_surface(Material(v.ambient_shininess, v.diffuse, v.specular, v.emissive), v.tint);
     s.diffuse = s.diffuse * t.base.rgb;
     if has(TEX_AMBIENT_FROM_BASE) {
         s.ambient = s.ambient * t.base.rgb;

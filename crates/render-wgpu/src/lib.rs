@@ -38,6 +38,11 @@
 //!   then shading with the depth test "equal", like raster-cpu's resolve-then-shade tiles. With
 //!   light culling the pre-pass is a render pass of its own, and the culling pass between it and
 //!   the shading pass cuts each tile's light list to the depths the pre-pass left there.
+//! - Phong fragments take the draw's material colours and shininess from `flat` inputs the
+//!   vertex shader copies from the draw's uniform, not from the uniform itself: lavapipe
+//!   (Mesa 22.3) loads each float of a uniform a fragment shader reads lane by lane, eight loads
+//!   a float even at a constant offset, while a flat input is broadcast from the triangle's
+//!   setup. The same words, so the same pixels.
 //! - Headless renders of an RGBA8 image alone go to an 8-bit target (`Rgba8UnormSrgb` for sRGB
 //!   encoding) read back as the image, 4 bytes a pixel. When the frame's `extras` ask for the
 //!   linear colour, they go to an `Rgba32Float` target instead, read back and encoded on the

@@ -68,3 +68,39 @@ fn every_module_validates_with_naga() {
         }
     }
 }
+
+/// The Phong fragment shaders take the draw's material from their flat inputs (the vertex
+/// shaders copy it there): lavapipe loads every uniform a fragment shader reads lane by lane,
+/// so a read of `draw` per pixel is what this guards against (docs/BENCHMARKS.md).
+#[test]
+fn the_phong_fragment_shaders_do_not_read_the_draw_uniform() {
+    let mut checked = Vec::new();
+    for (name, _, source) in modules() {
+        let module = naga::front::wgsl::parse_str(&source)
+            .unwrap_or_else(|e| panic!("module {name}: {}", e.emit_to_string(&source)));
+        let mut validator =
+            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all());
+        let info =
+            validator.validate(&module).unwrap_or_else(|e| panic!("module {name}: {}", e.emit_to_string(&source)));
+        let Some((draw, _)) = module.global_variables.iter().find(|(_, g)| g.name.as_deref() == Some("draw")) else {
+            continue;
+        };
+        for (i, ep) in module.entry_points.iter().enumerate() {
+            let uses = info.get_entry_point(i)[draw];
+            match ep.name.as_str() {
+                "fs_phong" | "fs_phong_tex" => {
+                    assert!(uses.is_empty(), "module {name}: {} reads the draw uniform ({uses:?})", ep.name);
+                    checked.push(ep.name.clone());
+                }
+                // The vertex shaders are where the material comes from.
+                "vs_phong" | "vs_phong_tex" => {
+                    assert!(!uses.is_empty(), "module {name}: {} reads no draw uniform", ep.name)
+                }
+                _ => {}
+            }
+        }
+    }
+    for e in ["fs_phong", "fs_phong_tex"] {
+        assert!(checked.iter().any(|c| c == e), "{e} not found in any module: {checked:?}");
+    }
+}
