@@ -17,6 +17,16 @@ fn wgsl_files() -> Vec<String> {
     names
 }
 
+/// Module `name`'s source parsed and validated by naga (panics with naga's message otherwise).
+fn validated(name: &str, source: &str) -> (naga::Module, naga::valid::ModuleInfo) {
+    let module =
+        naga::front::wgsl::parse_str(source).unwrap_or_else(|e| panic!("module {name}: {}", e.emit_to_string(source)));
+    let mut validator =
+        naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all());
+    let info = validator.validate(&module).unwrap_or_else(|e| panic!("module {name}: {}", e.emit_to_string(source)));
+    (module, info)
+}
+
 #[test]
 fn every_shader_file_is_part_of_a_module() {
     let files = wgsl_files();
@@ -39,13 +49,7 @@ fn every_module_validates_with_naga() {
     let modules = modules();
     assert!(modules.len() >= 2, "expected the render and the compute module");
     for (name, _, source) in modules {
-        let module = naga::front::wgsl::parse_str(&source)
-            .unwrap_or_else(|e| panic!("module {name}: {}", e.emit_to_string(&source)));
-        let mut validator =
-            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all());
-        if let Err(e) = validator.validate(&module) {
-            panic!("module {name}: {}", e.emit_to_string(&source));
-        }
+        let (module, _) = validated(name, &source);
         let entry_points: Vec<&str> = module.entry_points.iter().map(|e| e.name.as_str()).collect();
         let expected: &[&str] = match name {
             "render" => &["vs_flat", "fs_flat", "vs_gouraud", "fs_gouraud", "vs_phong", "fs_phong"],
@@ -76,12 +80,7 @@ fn every_module_validates_with_naga() {
 fn the_phong_fragment_shaders_do_not_read_the_draw_uniform() {
     let mut checked = Vec::new();
     for (name, _, source) in modules() {
-        let module = naga::front::wgsl::parse_str(&source)
-            .unwrap_or_else(|e| panic!("module {name}: {}", e.emit_to_string(&source)));
-        let mut validator =
-            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all());
-        let info =
-            validator.validate(&module).unwrap_or_else(|e| panic!("module {name}: {}", e.emit_to_string(&source)));
+        let (module, info) = validated(name, &source);
         let Some((draw, _)) = module.global_variables.iter().find(|(_, g)| g.name.as_deref() == Some("draw")) else {
             continue;
         };
