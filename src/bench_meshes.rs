@@ -1,5 +1,5 @@
 //! The generated meshes of the benchmark scenes (`assets/bench/*.toml`): UV spheres of
-//! 3 000, 100 000 and 1 000 000 triangles as binary glTF files, in `assets/bench/generated/`
+//! 3 000, 65 024, 100 000 and 1 000 000 triangles as binary glTF files, in `assets/bench/generated/`
 //! (git-ignored). `cargo run --release --example bench_meshes` writes them; `kappa report`
 //! writes the missing ones itself, so that it runs on a fresh checkout.
 //!
@@ -13,8 +13,12 @@ use std::path::{Path, PathBuf};
 /// One generated mesh: file name, rings (from pole to pole) and segments (around the axis).
 /// A sphere of `rings × segments` has `2 · segments · (rings − 1)` triangles (the pole rows are
 /// fans).
-pub const SPHERES: [(&str, u32, u32); 3] =
-    [("sphere-3k.glb", 31, 50), ("sphere-100k.glb", 101, 500), ("sphere-1m.glb", 501, 1000)];
+pub const SPHERES: [(&str, u32, u32); 4] = [
+    ("sphere-3k.glb", 31, 50),
+    ("sphere-65k.glb", 128, 256),
+    ("sphere-100k.glb", 101, 500),
+    ("sphere-1m.glb", 501, 1000),
+];
 
 /// A unit UV sphere: positions (= normals) and triangle indices.
 pub fn sphere(rings: u32, segments: u32) -> (Vec<[f32; 3]>, Vec<u32>) {

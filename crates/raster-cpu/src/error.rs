@@ -1,7 +1,7 @@
 //! Why a frame cannot be rendered.
 
 /// Why a frame cannot be rendered. Malformed meshes are not errors: they are skipped and
-/// counted in [`crate::RenderStats::draws_skipped`].
+/// counted in [`crate::stats::RenderStats::draws_skipped`].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RasterError {
     /// The output size is empty or above kappa's limits ([`material::MAX_IMAGE_SIDE`],

@@ -5,19 +5,23 @@
 // Lane loops index several arrays in step (LLVM vectorizes them); iterators would hide that.
 #![allow(clippy::needless_range_loop)]
 
+use crate::attrs::{NONE, ShadeCtx};
 use crate::clip::ClipVolume;
+use crate::draw_info::{DrawInfo, TexFlags};
+use crate::error::RasterError;
 use crate::lights::Culler;
 use crate::precision::Precision;
 use crate::raster::resolve;
 use crate::rows::TileImage;
-use crate::setup::{CHUNK_TRIS, Chunk, DrawInfo, SetupCtx, setup_chunk};
-use crate::shade::{self, NONE, ShadeCtx, TileCounts};
+use crate::scratch::TileScratch;
+use crate::setup::{CHUNK_TRIS, Chunk, SetupCtx, setup_chunk};
+use crate::shade::{self, TileCounts};
 use crate::simd::multiversion;
-use crate::texturing::{self, TexFlags};
-use crate::tile::{BLOCK, Grid, Part, TileRect, TileScratch, kind, plan, slot};
+use crate::stats::{RenderStats, StageTimes};
+use crate::texturing::mask::resolve_masked;
+use crate::tile::{BLOCK, Grid, Part, TileRect, kind, plan, slot};
 use crate::tri::LOCAL_BITS;
 use crate::vertex::{self, Vertices, Viewport};
-use crate::{RasterError, RenderStats, StageTimes};
 use lighting_math::{Light, Lighting, SimdLevel};
 use material::{Camera, Encoder, EyeSpace, Frame, Output, Rendered, ShadingMode};
 use rayon::prelude::*;
@@ -353,6 +357,7 @@ multiversion! {
     ) -> TileCounts => render_tile_impl
 }
 
+#[allow(unsafe_code)]
 #[inline(always)]
 fn render_tile_impl(
     level: SimdLevel,
@@ -391,10 +396,13 @@ fn render_tile_impl(
                 job.add(2, t)
             }
         };
-        write_out(ctx, &job.encoder, &rect, outs, s);
+        // SAFETY: `part` is one job of the frame's plan, whose parts never overlap (`plan`;
+        // tested by `a_heavy_tile_is_split_and_every_pixel_has_one_job`).
+        unsafe { write_out(ctx, &job.encoder, &rect, outs, s) };
         job.add(3, t);
     } else {
-        write_background(ctx, &job.encoder, &rect, outs);
+        // SAFETY: as above.
+        unsafe { write_background(ctx, &job.encoder, &rect, outs) };
         job.add(3, t);
     }
     counts
@@ -457,7 +465,7 @@ fn resolve_tile<const MASKED: bool>(
             if whole || !outside {
                 let tri = ctx.tri(id);
                 if MASKED && tri.masked {
-                    texturing::resolve_masked(ctx, tri, id, rect, &mut s.z, &mut s.ids);
+                    resolve_masked(ctx, tri, id, rect, &mut s.z, &mut s.ids);
                 } else {
                     resolve(tri, id, rect, &mut s.z, &mut s.ids);
                 }
@@ -466,39 +474,49 @@ fn resolve_tile<const MASKED: bool>(
     }
 }
 
-/// Fills a tile no triangle may cover with the background.
+/// Fills a tile (or part) no triangle may cover with the background.
+///
+/// # Safety
+/// No other job of the frame writes `rect` while this runs: `rect` is one part of the frame's
+/// plan ([`plan`]), whose parts cover every pixel exactly once, and each part is one job.
+#[allow(unsafe_code)]
 #[inline(always)]
-fn write_background(ctx: &ShadeCtx, encoder: &Encoder, rect: &TileRect, outs: &Outs) {
+unsafe fn write_background(ctx: &ShadeCtx, encoder: &Encoder, rect: &TileRect, outs: &Outs) {
     let bg = ctx.background.to_array();
     let px = encoder.pixel(bg);
     let (w, x0) = (rect.w as usize, rect.x0 as usize);
     for y in rect.y0 as usize..rect.y0 as usize + rect.h as usize {
-        // SAFETY (every segment): inside this tile's rectangle, which only this job writes.
-        for o in unsafe_segment(&outs.rgba8, y, x0, w).chunks_exact_mut(4) {
+        // SAFETY (every segment): a row of `rect`, which only this job writes (the function's
+        // contract), each dropped before the next is made.
+        for o in unsafe { outs.rgba8.segment(y, x0, w) }.chunks_exact_mut(4) {
             o.copy_from_slice(&px);
         }
         if let Some(l) = &outs.linear {
-            unsafe_segment(l, y, x0, w).fill(bg);
+            unsafe { l.segment(y, x0, w) }.fill(bg);
         }
         if let Some(d) = &outs.depth {
-            unsafe_segment(d, y, x0, w).fill(1.0);
+            unsafe { d.segment(y, x0, w) }.fill(1.0);
         }
     }
 }
 
 /// Writes the tile's pixels: RGBA8 always, linear colour and depth when asked for. Each block
 /// row (16 pixels, consecutive in the tile's buffers) is encoded as one lane group.
+///
+/// # Safety
+/// As [`write_background`]: no other job writes `rect` while this runs.
+#[allow(unsafe_code)]
 #[inline(always)]
-fn write_out(ctx: &ShadeCtx, encoder: &Encoder, rect: &TileRect, outs: &Outs, s: &TileScratch) {
+unsafe fn write_out(ctx: &ShadeCtx, encoder: &Encoder, rect: &TileRect, outs: &Outs, s: &TileScratch) {
     let bg = ctx.background.to_array();
     let (w, x0) = (rect.w as usize, rect.x0 as usize);
     for ly in 0..rect.h as usize {
         let y = rect.y0 as usize + ly;
-        // SAFETY (every segment below): inside this tile's rectangle, and each tile index is
-        // rendered by exactly one job of the frame's parallel loop.
-        let rgba = unsafe_segment(&outs.rgba8, y, x0, w);
-        let mut lin = outs.linear.as_ref().map(|l| unsafe_segment(l, y, x0, w));
-        let mut dep = outs.depth.as_ref().map(|d| unsafe_segment(d, y, x0, w));
+        // SAFETY (the three segments): rows of `rect`, which only this job writes (the
+        // function's contract); they lie in three different images.
+        let rgba = unsafe { outs.rgba8.segment(y, x0, w) };
+        let mut lin = outs.linear.as_ref().map(|l| unsafe { l.segment(y, x0, w) });
+        let mut dep = outs.depth.as_ref().map(|d| unsafe { d.segment(y, x0, w) });
         for lx in (0..w).step_by(BLOCK) {
             let n = BLOCK.min(w - lx);
             let i = slot(lx, ly);
@@ -533,16 +551,6 @@ fn write_out(ctx: &ShadeCtx, encoder: &Encoder, rect: &TileRect, outs: &Outs, s:
             }
         }
     }
-}
-
-/// A row segment of a tile's own rectangle (see [`TileImage::segment`]).
-#[allow(unsafe_code)]
-#[inline(always)]
-#[allow(clippy::mut_from_ref)]
-fn unsafe_segment<'a, T>(img: &'a TileImage<'_, T>, y: usize, x: usize, n: usize) -> &'a mut [T] {
-    // SAFETY: only called by `write_out` for rows of the tile being written, whose job is the
-    // only one touching that rectangle, and each segment is dropped before the next is made.
-    unsafe { img.segment(y, x, n) }
 }
 
 /// Counts, per pixel, the triangles covering its centre (no depth test), through the same

@@ -1,8 +1,9 @@
 //! Disjoint writes into one image from parallel tile jobs, without splitting it into per-tile
 //! slices every frame (which would allocate).
 // `unsafe` builds `&mut` row segments from a raw pointer. It is sound because every segment is
-// bounds-checked against the buffer, and the only caller (the tile stage) hands each tile index
-// to exactly one job, whose segments lie inside that tile's rectangle: no two live segments
+// bounds-checked against the buffer, and the only callers (the tile stage's writers, `unsafe fn`s
+// with that contract) ask only for rows of their job's part, and the parts of a frame's plan
+// never overlap (a heavy tile is split into parts, each its own job): no two live segments
 // overlap (see `TileImage::segment`).
 #![allow(unsafe_code)]
 
@@ -32,7 +33,7 @@ impl<'a, T> TileImage<'a, T> {
     ///
     /// # Safety
     /// No other segment overlapping this one may be alive at the same time (on any thread):
-    /// each tile job asks only for segments inside its own tile.
+    /// each tile job asks only for segments inside its own part of the plan.
     #[allow(clippy::mut_from_ref)]
     pub unsafe fn segment(&self, y: usize, x: usize, n: usize) -> &mut [T] {
         let start = y * self.row_len + x * self.per_px;

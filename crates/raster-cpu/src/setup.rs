@@ -8,9 +8,10 @@
 
 use crate::bin::ChunkBins;
 use crate::clip::{ClipVert, Clipped, clip_coded};
+use crate::draw_info::DrawInfo;
 use crate::precision::Precision;
 use crate::simd::multiversion;
-use crate::texturing::{TexFlags, split_surfaces, split_terms};
+use crate::split::{split_surfaces, split_terms};
 use crate::tile::Grid;
 use crate::tri::{DepthPlane, Edge, SUBPIXEL, Tri};
 use crate::vertex::{Projected, Vertices, Viewport};
@@ -36,27 +37,6 @@ pub(crate) struct SetupCtx<'a> {
     pub grid: Grid,
     /// Time spent binning, nanoseconds summed over threads.
     pub binning_ns: std::sync::atomic::AtomicU64,
-}
-
-/// What the pipeline knows about a draw.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct DrawInfo {
-    /// Index in the frame's draws.
-    pub index: u32,
-    /// Material colours.
-    pub surface: Surface,
-    /// Shading mode.
-    pub mode: ShadingMode,
-    /// Negative determinant: screen winding is swapped.
-    pub mirrored: bool,
-    /// The mesh has vertex colours.
-    pub has_tint: bool,
-    /// The mesh is valid (invalid draws are skipped).
-    pub valid: bool,
-    /// The draw's first vertex in the frame's vertex buffers.
-    pub base: u32,
-    /// What its textures ask of the pipeline.
-    pub tex: TexFlags,
 }
 
 /// A vertex made by clipping: the original triangle's attributes at its barycentric position.

@@ -6,7 +6,7 @@
 //!    from the triangle's edge functions, and the lanes it owns receive its interpolated
 //!    attributes — the final colour for flat and Gouraud pixels; position, normal, tint and
 //!    draw for per-pixel ones. Every attribute is one loop over the lanes. Triangles of textured
-//!    draws take [`crate::texturing::interpolate`] instead (chosen per triangle): texture
+//!    draws take [`crate::texturing::lanes::interpolate`] instead (chosen per triangle): texture
 //!    coordinates and their derivatives, the texels, and from them the final colour (flat,
 //!    Gouraud) or the per-pixel modulations and normal (Phong).
 //! 2. **Lighting**, block by block (16×16): the lights that may reach the block's per-pixel
@@ -14,58 +14,23 @@
 //!    [`Lighting::shade_batch`] call per material, straight from the buffers (no gather).
 //!
 //! The reference path lights each pixel in `f64`, one at a time (textured triangles through
-//! [`crate::texturing::reference_pixel`]).
+//! [`crate::texturing::reference::reference_pixel`]).
 
 // Lane loops index several arrays in step (LLVM vectorizes them); iterators would hide that.
 #![allow(clippy::needless_range_loop)]
 
-use crate::precision::Precision;
-use crate::setup::{Chunk, ClipVertex, DrawInfo};
+use crate::attrs::{
+    Lanes, NONE, PREP_CACHE, Prep, ShadeCtx, barycentrics, fits_i32, lerp_into, sel_const, sel_const_u8, vertex,
+};
+use crate::blend::{merge_f32, merge_u32};
+use crate::scratch::TileScratch;
 use crate::simd::LANES;
-use crate::texturing;
-use crate::tile::{BLOCK, BLOCK_PX, BLOCKS, TILE_PX, TileRect, TileScratch, group_origin, kind, slot};
-use crate::tri::{Tri, split_id};
-use crate::vertex::Vertices;
+use crate::texturing::{common as tex_common, lanes as tex_lanes, reference as tex_reference};
+use crate::tile::{BLOCK, BLOCK_PX, BLOCKS, TILE_PX, TileRect, group_origin, kind, slot};
+use crate::tri::split_id;
 use glam::{DVec3, Vec3};
 use lighting_math::{BatchInput, Lighting, SimdLevel};
-use material::{Draw, ShadingMode};
-
-/// The triangle id of a pixel no triangle covers.
-pub(crate) const NONE: u32 = u32::MAX;
-
-/// What shading needs from the frame.
-pub(crate) struct ShadeCtx<'a> {
-    /// The frame's triangles, by setup chunk.
-    pub chunks: &'a [Chunk],
-    /// What the pipeline knows about each of the frame's draws.
-    pub infos: &'a [DrawInfo],
-    /// The frame's draws (for their meshes' vertex colours).
-    pub draws: &'a [Draw],
-    /// The transformed vertices.
-    pub verts: &'a Vertices,
-    /// Every light of the frame.
-    pub lighting: &'a Lighting,
-    /// Shading precision.
-    pub precision: Precision,
-    /// Colour of uncovered pixels.
-    pub background: Vec3,
-    /// Cull lights per block (off only to test that culling changes nothing).
-    pub cull_lights: bool,
-    /// Some draw of the frame is textured (else the attribute pass is compiled without the
-    /// textured branch: an untextured frame runs exactly the untextured code).
-    pub textured: bool,
-    /// Some draw of the frame is alpha-masked (likewise for the depth resolve).
-    pub masked: bool,
-}
-
-impl ShadeCtx<'_> {
-    /// The triangle of an id.
-    #[inline(always)]
-    pub fn tri(&self, id: u32) -> &Tri {
-        let (c, l) = split_id(id);
-        &self.chunks[c].tris[l]
-    }
-}
+use material::ShadingMode;
 
 /// What shading a tile did.
 #[derive(Clone, Copy, Debug, Default)]
@@ -93,48 +58,6 @@ impl TileCounts {
     }
 }
 
-/// Entries of the attribute pass's cache of prepared triangles.
-pub(crate) const PREP_CACHE: usize = 64;
-
-/// A triangle's data for the attribute pass, gathered once per triangle and tile.
-pub(crate) struct Prep {
-    pub id: u32,
-    pub mode: ShadingMode,
-    pub draw: u32,
-    pub has_tint: bool,
-    /// The draw is textured: its texture data is in the scratch's `tex_prep` at the same slot.
-    pub textured: bool,
-    pub edges: [crate::tri::Edge; 3],
-    pub inv_w: [f32; 3],
-    pub flat: [f32; 3],
-    pub world: [Vec3; 3],
-    pub normal: [Vec3; 3],
-    pub tint: [Vec3; 3],
-    pub color: [Vec3; 3],
-}
-
-/// A vertex's attributes: from the frame's buffers, or a clipped triangle's own.
-pub(crate) struct VertexAttr {
-    pub world: Vec3,
-    pub normal: Vec3,
-    pub tint: Vec3,
-}
-
-/// The attributes of vertex `k` of triangle `id`.
-pub(crate) fn vertex(ctx: &ShadeCtx, id: u32, tri: &Tri, k: usize) -> VertexAttr {
-    let v = tri.verts[k] as usize;
-    if tri.clipped {
-        let cv: &ClipVertex = &ctx.chunks[split_id(id).0].clip_verts[v];
-        return VertexAttr { world: cv.world, normal: cv.normal, tint: cv.tint };
-    }
-    let info = &ctx.infos[tri.draw as usize];
-    let tint = match &ctx.draws[tri.draw as usize].mesh.colors {
-        Some(c) => c.get(v - info.base as usize).copied().unwrap_or(Vec3::ONE),
-        None => Vec3::ONE,
-    };
-    VertexAttr { world: ctx.verts.world[v], normal: ctx.verts.normal[v], tint }
-}
-
 fn prep<const TEXTURED: bool>(ctx: &ShadeCtx, id: u32) -> Prep {
     let tri = ctx.tri(id);
     let mut p = Prep {
@@ -144,6 +67,7 @@ fn prep<const TEXTURED: bool>(ctx: &ShadeCtx, id: u32) -> Prep {
         has_tint: ctx.infos[tri.draw as usize].has_tint,
         textured: TEXTURED && ctx.infos[tri.draw as usize].tex.shade,
         edges: tri.edges,
+        fits32: fits_i32(tri),
         inv_w: tri.inv_w,
         flat: tri.flat,
         world: [Vec3::ZERO; 3],
@@ -179,12 +103,13 @@ fn prep<const TEXTURED: bool>(ctx: &ShadeCtx, id: u32) -> Prep {
 }
 
 /// The attribute pass of the fast path over every lane group of the tile (`TEXTURED`: the
-/// frame has textured draws, whose triangles take [`texturing::interpolate`]).
+/// frame has textured draws, whose triangles take [`tex_lanes::interpolate`]).
 #[inline(always)]
 pub(crate) fn attributes<const TEXTURED: bool>(ctx: &ShadeCtx, rect: &TileRect, s: &mut TileScratch) -> usize {
     // Triangles prepared in this tile, direct-mapped by id (a triangle usually spans several
     // lane groups, and a lane group usually shows few triangles).
-    let mut cache: [Option<Prep>; PREP_CACHE] = [const { None }; PREP_CACHE];
+    // The tags are the cached ids (`NONE`: empty); the entries live in the scratch.
+    let mut tags = [NONE; PREP_CACHE];
     let mut visible = 0;
     for g in 0..TILE_PX / LANES {
         let slot0 = g * LANES;
@@ -208,22 +133,19 @@ pub(crate) fn attributes<const TEXTURED: bool>(ctx: &ShadeCtx, rect: &TileRect, 
             }
             rem &= !eq;
             let c = t as usize % PREP_CACHE;
-            let entry = &mut cache[c];
-            let p = match entry {
-                Some(p) if p.id == t => p,
-                _ => {
-                    let p = prep::<TEXTURED>(ctx, t);
-                    if TEXTURED && p.textured {
-                        s.tex_prep[c] = texturing::prep(ctx, t, ctx.tri(t));
-                    }
-                    entry.insert(p)
+            if tags[c] != t {
+                tags[c] = t;
+                s.prep[c] = prep::<TEXTURED>(ctx, t);
+                if TEXTURED && s.prep[c].textured {
+                    s.tex_prep[c] = tex_common::prep(ctx, t, ctx.tri(t));
                 }
-            };
+            }
+            let p = s.prep[c];
             if TEXTURED && p.textured {
                 let tp = s.tex_prep[c];
-                texturing::interpolate(ctx, p, &tp, px0, py, &ids, slot0, s);
+                tex_lanes::interpolate(ctx, &p, &tp, px0, py, &ids, slot0, s);
             } else {
-                interpolate(p, px0, py, &ids, slot0, s);
+                interpolate(&p, px0, py, &ids, slot0, s);
             }
         }
     }
@@ -245,20 +167,7 @@ fn interpolate(p: &Prep, px0: i64, py: i64, ids: &[u32; LANES], slot0: usize, s:
         sel_const_u8(&mut s.kind[r], m, kind::DONE);
         return;
     }
-    // Perspective-correct barycentrics: the exact edge values (in f64, exact below 2⁵³) times
-    // 1/w, normalised — the same arithmetic per pixel as a scalar evaluation.
-    let mut b = [[0.0f32; LANES]; 3];
-    let e0 = [0, 1, 2].map(|k| p.edges[k].at(px0, py) as f64);
-    let a = [0, 1, 2].map(|k| p.edges[k].a as f64);
-    for j in 0..LANES {
-        let w0 = ((e0[0] + a[0] * j as f64) as f32) * p.inv_w[0];
-        let w1 = ((e0[1] + a[1] * j as f64) as f32) * p.inv_w[1];
-        let w2 = ((e0[2] + a[2] * j as f64) as f32) * p.inv_w[2];
-        let inv = 1.0 / (w0 + w1 + w2);
-        b[0][j] = w0 * inv;
-        b[1][j] = w1 * inv;
-        b[2][j] = w2 * inv;
-    }
+    let b = barycentrics(p, px0, py);
     if p.mode == ShadingMode::Gouraud {
         for c in 0..3 {
             lerp_into(&mut s.color[c][r.clone()], m, &b, [p.color[0][c], p.color[1][c], p.color[2][c]]);
@@ -274,56 +183,9 @@ fn interpolate(p: &Prep, px0: i64, py: i64, ids: &[u32; LANES], slot0: usize, s:
         }
     }
     if let Ok(d) = <&mut [u32; LANES]>::try_from(&mut s.draw[r.clone()]) {
-        for j in 0..LANES {
-            d[j] = (p.draw & m.0[j]) | (d[j] & !m.0[j]);
-        }
+        merge_u32(d, &[p.draw; LANES], &m.0);
     }
     sel_const_u8(&mut s.kind[r], m, kind::LIT);
-}
-
-/// The lanes of a lane group that one triangle owns: all-ones bits in its lanes, zero elsewhere.
-pub(crate) struct Lanes(pub [u32; LANES]);
-
-impl Lanes {
-    #[inline(always)]
-    pub(crate) fn of(ids: &[u32; LANES], id: u32) -> Lanes {
-        let mut m = [0u32; LANES];
-        for j in 0..LANES {
-            m[j] = ((ids[j] == id) as u32).wrapping_neg();
-        }
-        Lanes(m)
-    }
-}
-
-/// `dst[j] = v0 + b1[j]·(v1 − v0) + b2[j]·(v2 − v0)` in the lanes `m`: the barycentric blend in
-/// its difference form, which keeps an attribute equal at the three vertices exactly (a plane's
-/// coordinate, a constant colour), where `v0·b0 + v1·b1 + v2·b2` is off by the rounding of
-/// `b0 + b1 + b2` (an ulp that decides the sign of N·L for a light in the surface's plane).
-#[inline(always)]
-pub(crate) fn lerp_into(dst: &mut [f32], m: &Lanes, b: &[[f32; LANES]; 3], v: [f32; 3]) {
-    let Ok(dst) = <&mut [f32; LANES]>::try_from(dst) else { return };
-    let (d1, d2) = (v[1] - v[0], v[2] - v[0]);
-    for j in 0..LANES {
-        let x = v[0] + b[1][j] * d1 + b[2][j] * d2;
-        dst[j] = f32::from_bits((x.to_bits() & m.0[j]) | (dst[j].to_bits() & !m.0[j]));
-    }
-}
-
-#[inline(always)]
-fn sel_const(dst: &mut [f32], m: &Lanes, v: f32) {
-    let Ok(dst) = <&mut [f32; LANES]>::try_from(dst) else { return };
-    for j in 0..LANES {
-        dst[j] = f32::from_bits((v.to_bits() & m.0[j]) | (dst[j].to_bits() & !m.0[j]));
-    }
-}
-
-#[inline(always)]
-pub(crate) fn sel_const_u8(dst: &mut [u8], m: &Lanes, v: u8) {
-    let Ok(dst) = <&mut [u8; LANES]>::try_from(dst) else { return };
-    for j in 0..LANES {
-        let mk = m.0[j] as u8;
-        dst[j] = (v & mk) | (dst[j] & !mk);
-    }
 }
 
 /// From this many lights on, lights are culled against the whole tile before its blocks, so
@@ -334,6 +196,15 @@ const TILE_CULL_MIN: usize = 32;
 /// The lighting pass of the fast path: every block with per-pixel slots.
 #[inline(always)]
 pub(crate) fn light_blocks(ctx: &ShadeCtx, level: SimdLevel, s: &mut TileScratch, counts: &mut TileCounts) {
+    // A tile of flat and Gouraud pixels only has nothing to light: one pass over the kinds,
+    // instead of the bounds of every block.
+    let mut lit = 0u8;
+    for k in s.kind.iter() {
+        lit |= (*k == kind::LIT) as u8;
+    }
+    if lit == 0 {
+        return;
+    }
     let mut bounds = [Bounds::EMPTY; BLOCKS];
     for (b, out) in bounds.iter_mut().enumerate() {
         *out = block_bounds(&s.kind, &s.pos, &s.nrm, b);
@@ -567,13 +438,25 @@ fn copy_out(
     draw: &[u32; TILE_PX],
     d: u32,
 ) {
-    let n = range.len();
-    for c in 0..3 {
-        let (dst, src) = (&mut color[c][range.clone()], &out[c][..n]);
-        let (k, dr) = (&kinds[range.clone()], &draw[range.clone()]);
-        for i in 0..n {
-            let on = (((k[i] == kind::LIT) & (dr[i] == d)) as u32).wrapping_neg();
-            dst[i] = f32::from_bits((src[i].to_bits() & on) | (dst[i].to_bits() & !on));
+    // A run is whole block rows: whole lane groups.
+    for g in (0..range.len()).step_by(LANES) {
+        let at = range.start + g;
+        let (Ok(k), Ok(dr)) =
+            (<&[u8; LANES]>::try_from(&kinds[at..at + LANES]), <&[u32; LANES]>::try_from(&draw[at..at + LANES]))
+        else {
+            continue;
+        };
+        let mut on = [0u32; LANES];
+        for j in 0..LANES {
+            on[j] = (((k[j] == kind::LIT) & (dr[j] == d)) as u32).wrapping_neg();
+        }
+        for c in 0..3 {
+            if let (Ok(dst), Ok(src)) = (
+                <&mut [f32; LANES]>::try_from(&mut color[c][at..at + LANES]),
+                <&[f32; LANES]>::try_from(&out[c][g..g + LANES]),
+            ) {
+                merge_f32(dst, src, &on);
+            }
         }
     }
 }
@@ -603,7 +486,7 @@ pub(crate) fn reference(ctx: &ShadeCtx, rect: &TileRect, s: &mut TileScratch) ->
 fn reference_pixel(ctx: &ShadeCtx, id: u32, px: i64, py: i64) -> [f32; 3] {
     let tri = ctx.tri(id);
     if ctx.infos[tri.draw as usize].tex.shade {
-        return texturing::reference_pixel(ctx, id, px, py);
+        return tex_reference::reference_pixel(ctx, id, px, py);
     }
     if tri.mode == ShadingMode::Flat {
         return tri.flat;

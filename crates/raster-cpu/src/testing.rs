@@ -1,6 +1,6 @@
 //! Test hooks (not part of the stable API).
 
-use crate::RasterError;
+use crate::error::RasterError;
 use material::Frame;
 
 /// Per pixel (row-major), how many triangles cover its centre, ignoring depth: the same setup,

@@ -78,7 +78,7 @@ pub(crate) struct Tri {
     /// `verts` index the chunk's clip vertices (the triangle is a piece of a clipped one).
     pub clipped: bool,
     /// The draw's alpha mask cuts pixels in the depth resolve
-    /// ([`crate::texturing::resolve_masked`]).
+    /// (`texturing::mask::resolve_masked`).
     pub masked: bool,
 }
 

@@ -6,11 +6,11 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::clip::ClipVolume;
+use crate::draw_info::DrawInfo;
 use crate::lights::Culler;
 use crate::precision::Precision;
-use crate::setup::DrawInfo;
 use crate::simd::{LANES, multiversion};
-use crate::texturing::{split_surfaces, split_terms};
+use crate::split::{split_surfaces, split_terms};
 use crate::tri::SUBPIXEL;
 use glam::{DVec3, DVec4, Mat3, Mat4, Vec3};
 use lighting_math::{BatchInput, Lighting, SimdLevel};
@@ -41,7 +41,7 @@ pub(crate) struct Vertices {
     /// `back` of the `f64` reference.
     pub back64: Vec<DVec3>,
     /// Textured Gouraud draws: the part of each vertex's front colour the base texture does
-    /// not scale (`front` then holds the part it scales; see [`crate::texturing`]).
+    /// not scale (`front` then holds the part it scales; see the `texturing` module).
     pub front_rest: Vec<Vec3>,
     /// `front_rest` of back faces.
     pub back_rest: Vec<Vec3>,

@@ -4,10 +4,11 @@
 // Lane loops index several arrays in step (LLVM vectorizes them); iterators would hide that.
 #![allow(clippy::needless_range_loop)]
 
-use super::{Binding, TexPrep, Texels, perturb};
-use crate::shade::{Lanes, Prep, ShadeCtx, lerp_into, sel_const_u8};
+use super::common::{Binding, TexPrep, Texels, perturb};
+use crate::attrs::{Lanes, Prep, ShadeCtx, lerp_into, sel_const_u8};
+use crate::scratch::TileScratch;
 use crate::simd::LANES;
-use crate::tile::{TileScratch, kind};
+use crate::tile::kind;
 use glam::{Vec2, Vec3, Vec4};
 use material::ShadingMode;
 

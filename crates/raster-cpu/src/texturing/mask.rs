@@ -1,9 +1,9 @@
 //! The alpha mask (`alpha_cutoff`) in the depth resolve: a cut pixel writes neither depth nor
 //! triangle id, so whatever lies behind it is drawn there.
 
-use super::{Bary64, Binding, set_of, vertex_tex};
+use super::common::{Bary64, Binding, set_of, vertex_tex};
+use crate::attrs::ShadeCtx;
 use crate::raster::resolve;
-use crate::shade::ShadeCtx;
 use crate::tile::{BLOCK, TILE_PX, TileRect, slot};
 use crate::tri::Tri;
 

@@ -1,8 +1,8 @@
 //! The reference path's textured pixels: `f64` interpolation of everything, the texels
 //! sampled (in `f32`, as the fast path) at the `f64` coordinates rounded once.
 
-use super::{Bary64, Binding, perturb64, vertex_tex};
-use crate::shade::{ShadeCtx, vertex};
+use super::common::{Bary64, Binding, perturb64, vertex_tex, world_tangent};
+use crate::attrs::{ShadeCtx, vertex};
 use crate::tri::split_id;
 use glam::{DVec3, DVec4, Mat3, Vec3};
 use material::ShadingMode;
@@ -64,7 +64,7 @@ pub(crate) fn reference_pixel(ctx: &ShadeCtx, id: u32, px: i64, py: i64) -> [f32
         Some((texel, scale)) => {
             let m = Mat3::from_mat4(draw.transform);
             let t = |k: usize| {
-                let t = super::world_tangent(&m, tex[k].1);
+                let t = world_tangent(&m, tex[k].1);
                 t.truncate().as_dvec3().extend(t.w as f64)
             };
             let t0 = t(0);
