@@ -6,7 +6,7 @@
 // Lane loops index several arrays in step (LLVM vectorizes them); iterators would hide that.
 #![allow(clippy::needless_range_loop)]
 
-use crate::blend::{merge_f32, merge_u8};
+use crate::blend::{merge_f32, merge_u8, merge_u32};
 use crate::draw_info::DrawInfo;
 use crate::precision::Precision;
 use crate::setup::{Chunk, ClipVertex};
@@ -147,17 +147,48 @@ pub(crate) fn barycentrics(p: &Prep, px0: i64, py: i64) -> [[f32; LANES]; 3] {
     b
 }
 
-/// The lanes of a lane group that one triangle owns: all-ones bits in its lanes, zero elsewhere.
-pub(crate) struct Lanes(pub [u32; LANES]);
+/// The lanes of a lane group that one triangle owns: all-ones bits in its lanes, zero elsewhere;
+/// and whether it owns all of them (then its writes are plain stores, no merge).
+pub(crate) struct Lanes(pub [u32; LANES], pub bool);
 
 impl Lanes {
     #[inline(always)]
     pub(crate) fn of(ids: &[u32; LANES], id: u32) -> Lanes {
         let mut m = [0u32; LANES];
+        let mut all = u32::MAX;
         for j in 0..LANES {
             m[j] = ((ids[j] == id) as u32).wrapping_neg();
+            all &= m[j];
         }
-        Lanes(m)
+        Lanes(m, all != 0)
+    }
+
+    /// The lanes of bit mask `bits` (bit j: lane j), as [`Lanes::of`] gives them.
+    #[inline(always)]
+    pub(crate) fn from_bits(bits: u32) -> Lanes {
+        let mut m = [0u32; LANES];
+        for j in 0..LANES {
+            m[j] = ((bits >> j) & 1).wrapping_neg();
+        }
+        Lanes(m, bits == (1 << LANES) - 1)
+    }
+
+    /// `dst[j] = new[j]` in these lanes.
+    #[inline(always)]
+    pub(crate) fn write_f32(&self, dst: &mut [f32; LANES], new: &[f32; LANES]) {
+        if self.1 { *dst = *new } else { merge_f32(dst, new, &self.0) }
+    }
+
+    /// `dst[j] = new[j]` in these lanes.
+    #[inline(always)]
+    pub(crate) fn write_u32(&self, dst: &mut [u32; LANES], new: &[u32; LANES]) {
+        if self.1 { *dst = *new } else { merge_u32(dst, new, &self.0) }
+    }
+
+    /// `dst[j] = v` in these lanes.
+    #[inline(always)]
+    pub(crate) fn write_u8(&self, dst: &mut [u8; LANES], v: u8) {
+        if self.1 { *dst = [v; LANES] } else { merge_u8(dst, v, &self.0) }
     }
 }
 
@@ -173,17 +204,17 @@ pub(crate) fn lerp_into(dst: &mut [f32], m: &Lanes, b: &[[f32; LANES]; 3], v: [f
     for j in 0..LANES {
         x[j] = v[0] + b[1][j] * d1 + b[2][j] * d2;
     }
-    merge_f32(dst, &x, &m.0);
+    m.write_f32(dst, &x);
 }
 
 #[inline(always)]
 pub(crate) fn sel_const(dst: &mut [f32], m: &Lanes, v: f32) {
     let Ok(dst) = <&mut [f32; LANES]>::try_from(dst) else { return };
-    merge_f32(dst, &[v; LANES], &m.0);
+    m.write_f32(dst, &[v; LANES]);
 }
 
 #[inline(always)]
 pub(crate) fn sel_const_u8(dst: &mut [u8], m: &Lanes, v: u8) {
     let Ok(dst) = <&mut [u8; LANES]>::try_from(dst) else { return };
-    merge_u8(dst, v, &m.0);
+    m.write_u8(dst, v);
 }

@@ -22,7 +22,7 @@
 use crate::attrs::{
     Lanes, NONE, PREP_CACHE, Prep, ShadeCtx, barycentrics, fits_i32, lerp_into, sel_const, sel_const_u8, vertex,
 };
-use crate::blend::{merge_f32, merge_u32};
+use crate::blend::merge_f32;
 use crate::scratch::TileScratch;
 use crate::simd::LANES;
 use crate::texturing::{common as tex_common, lanes as tex_lanes, reference as tex_reference};
@@ -145,20 +145,18 @@ pub(crate) fn attributes<const TEXTURED: bool>(ctx: &ShadeCtx, rect: &TileRect, 
                 let tp = s.tex_prep[c];
                 tex_lanes::interpolate(ctx, &p, &tp, px0, py, &ids, slot0, s);
             } else {
-                interpolate(&p, px0, py, &ids, slot0, s);
+                interpolate(&p, px0, py, &Lanes::from_bits(eq), slot0, s);
             }
         }
     }
     visible
 }
 
-/// Writes triangle `p`'s attributes into its lanes (those whose id is `p.id`) of the lane
-/// group at `slot0`, whose first pixel is (px0, py).
+/// Writes triangle `p`'s attributes into its lanes `m` (those whose id is `p.id`) of the lane
+/// group at `slot0`, whose first pixel is (px0, py). Every write is a merge of whole lane groups
+/// (see `crate::blend`), a plain store where the triangle owns every lane.
 #[inline(always)]
-fn interpolate(p: &Prep, px0: i64, py: i64, ids: &[u32; LANES], slot0: usize, s: &mut TileScratch) {
-    // The lane mask as all-ones or all-zero bits: every write below is a bitwise blend, which
-    // vectorizes whatever the compiler makes of conditions.
-    let m = &Lanes::of(ids, p.id);
+fn interpolate(p: &Prep, px0: i64, py: i64, m: &Lanes, slot0: usize, s: &mut TileScratch) {
     let r = slot0..slot0 + LANES;
     if p.mode == ShadingMode::Flat {
         for c in 0..3 {
@@ -183,7 +181,7 @@ fn interpolate(p: &Prep, px0: i64, py: i64, ids: &[u32; LANES], slot0: usize, s:
         }
     }
     if let Ok(d) = <&mut [u32; LANES]>::try_from(&mut s.draw[r.clone()]) {
-        merge_u32(d, &[p.draw; LANES], &m.0);
+        m.write_u32(d, &[p.draw; LANES]);
     }
     sel_const_u8(&mut s.kind[r], m, kind::LIT);
 }
