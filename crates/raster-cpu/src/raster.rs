@@ -61,6 +61,17 @@ const LANE_F32: [f32; L] = {
     v
 };
 
+/// Lane indices as `i32`.
+const LANE_I32: [i32; L] = {
+    let mut v = [0; L];
+    let mut j = 0;
+    while j < L {
+        v[j] = j as i32;
+        j += 1;
+    }
+    v
+};
+
 /// An edge in i32 lanes over one box: `e` is `E + bias` at the box's first lane-group pixel,
 /// `a` and `b` its steps per pixel (wrapped to 32 bits). An edge that holds over the whole box is
 /// `e = a = b = 0` (never negative).
@@ -238,14 +249,17 @@ fn lanes32(
             // Lanes from x0 to x1 only: beyond them lie pixels outside the tile or the part.
             let (lo, hi) = ((b.x0 - px0) as i32, (b.x1 - px0) as i32);
             let mut inside = [0i32; L];
-            let mut any = 0i32;
+            let (s0, s1, s2) = (&step[0], &step[1], &step[2]);
+            let (e0, e1, e2) = (e[0], e[1], e[2]);
             for j in 0..L {
-                let v = e[0].wrapping_add(step[0][j]) | e[1].wrapping_add(step[1][j]) | e[2].wrapping_add(step[2][j]);
-                let jj = j as i32;
+                let v = e0.wrapping_add(s0[j]) | e1.wrapping_add(s1[j]) | e2.wrapping_add(s2[j]);
                 // All-ones where covered: no sign bit in the OR of the three values and of the
                 // lane's distances into [lo, hi] (sign arithmetic: comparisons would be narrowed
                 // to bytes and widened again).
-                inside[j] = !((v | (jj - lo) | (hi - jj)) >> 31);
+                inside[j] = !((v | (LANE_I32[j] - lo) | (hi - LANE_I32[j])) >> 31);
+            }
+            let mut any = 0i32;
+            for j in 0..L {
                 any |= inside[j];
             }
             if any != 0 {
