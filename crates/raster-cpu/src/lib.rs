@@ -30,8 +30,12 @@
 //!    frame; every pixel sees the same triangles in the same order, so the image is the same.
 //!    - *depth*: coverage (exact edge functions, the top-left fill rule, pixel centres at
 //!      half-integers) and the depth test (less), 16 pixels at a time, into a visibility
-//!      buffer of triangle ids; triangles of alpha-masked draws pixel by pixel, each pixel
-//!      that would win kept only where its base texel's alpha passes the cutoff;
+//!      buffer of triangle ids: the edge functions in exact i32 lanes wherever their values
+//!      fit, large triangles 16×16 block by block (blocks outside skipped, blocks inside
+//!      filled without edge tests), `f64` lanes for the blocks whose values leave i32 (the
+//!      bounds are in the `raster` module's source documentation); triangles of alpha-masked
+//!      draws pixel by pixel, each pixel that would win kept only where its base texel's alpha
+//!      passes the cutoff;
 //!    - *interpolation*: per lane group and visible triangle, perspective-correct barycentrics
 //!      from the edge functions and every attribute the mode needs, 16 lanes at a time; for a
 //!      textured triangle also the texture coordinates, their screen derivatives and the

@@ -16,11 +16,11 @@ use crate::rows::TileImage;
 use crate::scratch::TileScratch;
 use crate::setup::{CHUNK_TRIS, Chunk, SetupCtx, setup_chunk};
 use crate::shade::{self, TileCounts};
-use crate::simd::multiversion;
+use crate::simd::{multiversion, prefetch};
 use crate::stats::{RenderStats, StageTimes};
 use crate::texturing::mask::resolve_masked;
 use crate::tile::{BLOCK, Grid, Part, TileRect, kind, plan, slot};
-use crate::tri::LOCAL_BITS;
+use crate::tri::{LOCAL_BITS, split_id};
 use crate::vertex::{self, Vertices, Viewport};
 use lighting_math::{Light, Lighting, SimdLevel};
 use material::{Camera, Encoder, EyeSpace, Frame, Output, Rendered, ShadingMode};
@@ -446,6 +446,9 @@ fn resolve_masked_tile_impl(
     resolve_tile::<true>(ctx, chunks, tile, part, s)
 }
 
+/// How many triangles ahead the depth resolve asks for a triangle's record.
+const PREFETCH_AHEAD: usize = 4;
+
 /// The depth resolve of tile `i`'s binned triangles over `rect` (`local` in the tile's
 /// coordinates, `whole` when it is the whole tile). `MASKED`: the frame has alpha-masked draws,
 /// whose triangles take [`texturing::resolve_masked`].
@@ -459,7 +462,12 @@ fn resolve_tile<const MASKED: bool>(
 ) {
     for c in chunks {
         let (ids, boxes) = c.bins.tile_boxes(i);
-        for (&id, b) in ids.iter().zip(boxes) {
+        for (k, (&id, b)) in ids.iter().zip(boxes).enumerate() {
+            // The records of a dense mesh's triangles miss the caches: the one a few ahead is
+            // asked for now, so that it is there when its turn comes.
+            if let Some(&next) = ids.get(k + PREFETCH_AHEAD) {
+                prefetch(&c.tris[split_id(next).1]);
+            }
             // A part of a heavy tile: the triangles outside it are skipped by their bounds.
             let outside = b[0] > local[2] || b[2] < local[0] || b[1] > local[3] || b[3] < local[1];
             if whole || !outside {

@@ -1,12 +1,13 @@
-//! Run-time dispatch of the hot loops to AVX-512 or AVX2 code.
+//! Run-time dispatch of the hot loops to AVX-512 or AVX2 code, and the prefetch hint.
 //!
 //! The hot stages (the vertex transform, the tile renderer) are written once, as plain loops
 //! over arrays of [`LANES`] values in `#[inline(always)]` functions, and instantiated by
 //! [`multiversion!`] in three wrappers: one compiled with AVX-512F, one with AVX2 and FMA, one
 //! for the baseline target. LLVM vectorizes the loops to the widest registers a wrapper
 //! enables, so one source runs 16, 8 or 4 lanes per instruction.
-// `unsafe` is needed for one thing only: calling a `#[target_feature]` wrapper, which is sound
-// because every feature it enables was detected on this CPU at run time just before the call.
+// `unsafe` is needed for two things: calling a `#[target_feature]` wrapper, which is sound
+// because every feature it enables was detected on this CPU at run time just before the call;
+// and the prefetch hint, which reads nothing and cannot fault.
 #![allow(unsafe_code)]
 
 /// The lanes of the tile renderer's loops: 16 pixels of a block row.
@@ -63,3 +64,18 @@ macro_rules! multiversion {
     };
 }
 pub(crate) use multiversion;
+
+/// Asks the CPU to bring `value`'s first cache line into the caches (a hint: no effect on what
+/// the program computes).
+#[inline(always)]
+#[allow(unsafe_code)]
+pub(crate) fn prefetch<T>(value: &T) {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: a prefetch reads nothing architecturally and never faults, and `value` is a live
+    // reference anyway; SSE is part of the x86-64 baseline.
+    unsafe {
+        core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>((value as *const T).cast::<i8>());
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = value;
+}
