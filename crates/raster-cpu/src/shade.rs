@@ -140,23 +140,24 @@ pub(crate) fn attributes<const TEXTURED: bool>(ctx: &ShadeCtx, rect: &TileRect, 
                     s.tex_prep[c] = tex_common::prep(ctx, t, ctx.tri(t));
                 }
             }
-            let p = s.prep[c];
-            if TEXTURED && p.textured {
-                let tp = s.tex_prep[c];
+            if TEXTURED && s.prep[c].textured {
+                let (p, tp) = (s.prep[c], s.tex_prep[c]);
                 tex_lanes::interpolate(ctx, &p, &tp, px0, py, &ids, slot0, s);
             } else {
-                interpolate(&p, px0, py, &Lanes::from_bits(eq), slot0, s);
+                interpolate(c, px0, py, &Lanes::from_bits(eq), slot0, s);
             }
         }
     }
     visible
 }
 
-/// Writes triangle `p`'s attributes into its lanes `m` (those whose id is `p.id`) of the lane
+/// Writes the attributes of the triangle in cache entry `c` (`p`) into its lanes `m` (those whose id is `p.id`) of the lane
 /// group at `slot0`, whose first pixel is (px0, py). Every write is a merge of whole lane groups
 /// (see `crate::blend`), a plain store where the triangle owns every lane.
 #[inline(always)]
-fn interpolate(p: &Prep, px0: i64, py: i64, m: &Lanes, slot0: usize, s: &mut TileScratch) {
+fn interpolate(c: usize, px0: i64, py: i64, m: &Lanes, slot0: usize, s: &mut TileScratch) {
+    // Read in place (a copy of the record per lane group would be a 200-byte memcpy).
+    let p = &s.prep[c];
     let r = slot0..slot0 + LANES;
     if p.mode == ShadingMode::Flat {
         for c in 0..3 {
