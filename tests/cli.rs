@@ -542,10 +542,11 @@ fn report_speed_vs_error_writes_its_csv_table_and_plot() {
     assert!(o.status.success(), "{}", text(&o.stderr));
     let csv = std::fs::read_to_string(out.join("speed-vs-error.csv")).unwrap();
     let rows: Vec<&str> = csv.lines().skip(1).collect();
-    // 14 scenes × 4 shadings (auto too) × 2 specular models × the paths (CPU f32 and f64, wgpu
+    // 15 scenes (the 10 of assets/bench, the showcase, a Khronos model, three spheres) × 4
+    // shadings (auto too) × 2 specular models × the paths (CPU f32 and f64, wgpu
     // when present).
     let paths = if cfg!(feature = "wgpu") && !text(&o.stderr).contains("no wgpu path") { 3 } else { 2 };
-    assert_eq!(rows.len(), 14 * 4 * 2 * paths, "{csv}");
+    assert_eq!(rows.len(), 15 * 4 * 2 * paths, "{csv}");
     for row in &rows {
         let f: Vec<&str> = row.split(',').collect();
         assert_eq!(f.len(), 10, "{row}");

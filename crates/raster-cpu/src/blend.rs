@@ -2,8 +2,9 @@
 //!
 //! `dst[j] = if m[j] { new[j] } else { dst[j] }` written as a choice is turned by LLVM into a
 //! masked store on x86 (the lanes that keep their value are simply not written), and masked
-//! stores are slow on some CPUs: on AMD Zen 2 and 3 an AVX2 masked store costs about ten times
-//! a plain one, which made them the hottest instructions of the tile loop. Here the group is
+//! stores are slow on some CPUs: on AMD Zen 2 and 3 an AVX2 masked store is many
+//! micro-operations where a plain store is one, and they were the hottest instructions of the
+//! tile loop there (docs/BENCHMARKS.md, issue 23). Here the group is
 //! loaded whole, merged as integers, `old + ((new − old) & m)` (the new bits where `m` is all
 //! ones, the old ones where it is zero, in wrapping arithmetic), and stored whole.
 

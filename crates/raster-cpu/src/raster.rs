@@ -50,17 +50,6 @@ const HIERARCHY_MIN: i64 = 2 * (BLOCK * BLOCK) as i64;
 /// The lanes of a lane group.
 const L: usize = BLOCK;
 
-/// Lane indices as `f32`, the depth step's multipliers.
-const LANE_F32: [f32; L] = {
-    let mut v = [0.0; L];
-    let mut j = 0;
-    while j < L {
-        v[j] = j as f32;
-        j += 1;
-    }
-    v
-};
-
 /// Lane indices as `i32`.
 const LANE_I32: [i32; L] = {
     let mut v = [0; L];
@@ -329,7 +318,7 @@ fn depth_test(
     let mut z = [0f32; L];
     let mut win = [0u32; L];
     for j in 0..L {
-        z[j] = zg + dz * LANE_F32[j];
+        z[j] = zg + dz * j as f32;
         win[j] = (inside[j] as u32) & ((z[j] < d[j]) as u32).wrapping_neg();
     }
     merge_f32(d, &z, &win);
