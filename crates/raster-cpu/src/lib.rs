@@ -94,7 +94,7 @@
 //! ```
 
 mod attrs;
-mod bin;
+mod binning;
 mod blend;
 mod clip;
 mod draw_info;

@@ -6,7 +6,7 @@
 // Lane loops index several arrays in step (LLVM vectorizes them); iterators would hide that.
 #![allow(clippy::needless_range_loop)]
 
-use crate::bin::ChunkBins;
+use crate::binning::ChunkBins;
 use crate::clip::{ClipVert, Clipped, clip_coded};
 use crate::draw_info::DrawInfo;
 use crate::precision::Precision;
